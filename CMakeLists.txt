@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(AdaptSPH VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Modules see only what they export; the framework marks its public API explicitly.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
+option(ADAPTSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ADAPTSPH_BUILD_FUZZER "Build the libFuzzer deck-parser target (needs clang++)" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(GNUInstallDirs)
+# Module libraries live in their own directory so the loader can scan it.
+set(ADAPTSPH_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/adaptsph/modules)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict for plain std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_path(MUPARSER_INCLUDE_DIR muParser.h REQUIRED)
+find_library(MUPARSER_LIBRARY muparser REQUIRED)
+
+include(cmake/AdaptSPHModule.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(modules)
+add_subdirectory(tools)
+
+if(ADAPTSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install: executable, modules, framework library and headers, CMake package ---
+include(CMakePackageConfigHelpers)
+install(EXPORT AdaptSPHTargets NAMESPACE AdaptSPH:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH)
+configure_package_config_file(cmake/AdaptSPHConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/AdaptSPHConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH
+  PATH_VARS ADAPTSPH_MODULE_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/AdaptSPHConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/AdaptSPHConfig.cmake ${CMAKE_BINARY_DIR}/AdaptSPHConfigVersion.cmake
+  cmake/AdaptSPHModule.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH)

@@ -1,0 +1,72 @@
+#pragma once
+// Particle storage, structure of arrays. Only the fields some module declares are allocated.
+#include <adaptsph/export.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace adaptsph {
+
+enum class FieldKind { scalar, vector, tensor };
+
+struct ADAPTSPH_API FieldSpec {
+  std::string name;
+  FieldKind kind = FieldKind::scalar;
+  std::string doc;
+  bool reset_each_step = false;  ///< accumulated quantities (accelerations) start each step at zero
+};
+
+/// The fields the framework knows by name; modules may define more.
+ADAPTSPH_API const std::vector<FieldSpec>& standard_fields();
+ADAPTSPH_API const FieldSpec* find_standard_field(const std::string& name);
+
+/// One field's values: `components` doubles per particle, contiguous.
+struct ADAPTSPH_API FieldArray {
+  FieldSpec spec;
+  int components = 1;
+  std::vector<double> data;
+  double* at(std::size_t particle) { return data.data() + particle * components; }
+  const double* at(std::size_t particle) const { return data.data() + particle * components; }
+};
+
+class ADAPTSPH_API Particles {
+ public:
+  explicit Particles(int dimension = 3);
+
+  int dimension() const { return dimension_; }
+  std::size_t size() const { return id.size(); }
+
+  /// Allocates a field (no-op if present). Position, velocity, mass and h always exist.
+  FieldArray& add_field(const FieldSpec& spec);
+  bool has_field(const std::string& name) const { return fields_.count(name) > 0; }
+  FieldArray& field(const std::string& name);
+  const FieldArray& field(const std::string& name) const;
+  std::vector<std::string> field_names() const;
+
+  /// Appends n particles with fresh ids (origin = own id, level 0) and zeroed fields;
+  /// returns the index of the first.
+  std::size_t append(std::size_t n);
+  /// Removes the particles whose flag is set, keeping the others in order.
+  void remove(const std::vector<char>& flags);
+
+  /// Named particle groups (a geometry block's name, a grip); index into group names.
+  int group_index(const std::string& name);  ///< adds the name if new
+  int find_group(const std::string& name) const;  ///< -1 if unknown
+  const std::vector<std::string>& group_names() const { return group_names_; }
+
+  // Identity, stable across insertion and removal (for adaptivity and later domain decomposition).
+  std::vector<std::int64_t> id;
+  std::vector<std::int64_t> origin;  ///< family: the id of the particle this one was refined from
+  std::vector<std::int32_t> level;   ///< refinement level, 0 = original
+  std::vector<std::int32_t> group;
+
+ private:
+  int dimension_;
+  std::int64_t next_id_ = 0;
+  std::map<std::string, FieldArray> fields_;
+  std::vector<std::string> group_names_;
+};
+
+}  // namespace adaptsph

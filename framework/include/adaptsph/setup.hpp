@@ -1,0 +1,66 @@
+#pragma once
+// From a parsed deck to a validated, wired simulation: the deck's block layout, validation of
+// every block against its schema (all errors at once), module construction, and the run loop.
+#include <adaptsph/module_loader.hpp>
+#include <adaptsph/scheduler.hpp>
+#include <adaptsph/simulation.hpp>
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace adaptsph {
+
+/// How the deck's blocks map to modules: "[Outputs/<any>]" holds one output module, etc.
+struct ADAPTSPH_API BlockRule {
+  enum class Kind {
+    settings,    ///< a framework block with its own schema ([Problem], [Plugins])
+    module,      ///< one module of `category`, chosen by `type = name`
+    collection,  ///< each sub-block is one module of `category`
+    group,       ///< holds other blocks only
+  };
+  std::string pattern;  ///< block path; "*" matches one name
+  Kind kind;
+  std::string category;
+  std::string doc;
+};
+ADAPTSPH_API const std::vector<BlockRule>& deck_layout();
+/// The schemas of the framework's own blocks ([Problem], [Plugins]).
+ADAPTSPH_API const Schema& framework_schema(const std::string& block);
+
+struct ADAPTSPH_API ModuleInstance {
+  std::string block_path;
+  std::string category;
+  std::string type;
+  Params params;
+  ModulePtr module;
+  ModuleDeclaration declaration;
+  std::string label() const { return category + "/" + type + " [" + block_path + "]"; }
+};
+
+/// A deck that passed validation, with its modules built and its pipeline checked.
+class ADAPTSPH_API Plan {
+ public:
+  /// Validates the whole deck; throws InputError listing every problem found.
+  /// `loader` gets the deck's [Plugins] paths and loads the libraries the deck needs.
+  static std::unique_ptr<Plan> build(const Deck& deck, Registry& registry, ModuleLoader& loader);
+
+  ProblemSettings settings;
+  DeckVariables variables;
+  std::vector<ModuleInstance> modules;  ///< geometry first, then conditions, then in deck order
+  Scheduler scheduler;
+};
+
+struct RunSummary {
+  long long steps = 0;
+  double time = 0.0;
+  std::size_t particles = 0;
+  double wall_seconds = 0.0;
+};
+
+/// Runs a plan to its end time. Throws RunError when the state becomes non-finite or the step
+/// cannot be chosen; every module's finish() runs first, so what was written stays readable.
+ADAPTSPH_API RunSummary run(Plan& plan, std::ostream& log);
+
+}  // namespace adaptsph

@@ -1,0 +1,53 @@
+#pragma once
+// The running state of one simulation: particles, time, and the problem settings.
+#include <adaptsph/particles.hpp>
+#include <adaptsph/values.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+namespace adaptsph {
+
+/// The deck's [Problem] block.
+struct ADAPTSPH_API ProblemSettings {
+  int dimension = 3;
+  double end_time = 0.0;
+  long long max_steps = 0;
+  std::string name;
+  std::filesystem::path output_directory;
+  std::filesystem::path deck_directory;  ///< relative file names in the deck are resolved here
+};
+
+/// A run that cannot go on (non-finite state, no time step): stops with this diagnosis.
+class ADAPTSPH_API RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ADAPTSPH_API Simulation {
+ public:
+  Simulation(ProblemSettings settings, DeckVariables variables);
+
+  int dimension() const { return settings_.dimension; }
+  const ProblemSettings& settings() const { return settings_; }
+  const DeckVariables& variables() const { return variables_; }
+  const std::filesystem::path& output_directory() const { return settings_.output_directory; }
+
+  Particles particles;
+  double time = 0.0;
+  double dt = 0.0;       ///< the step being taken (set before the predict stage)
+  long long step = 0;    ///< steps completed
+
+  /// Where modules report progress (the terminal in `adaptsph run`).
+  std::ostream& log() const { return *log_; }
+  void set_log(std::ostream& out) { log_ = &out; }
+
+ private:
+  ProblemSettings settings_;
+  DeckVariables variables_;
+  std::ostream* log_ = &std::cout;
+};
+
+}  // namespace adaptsph

@@ -1,0 +1,111 @@
+#include <adaptsph/particles.hpp>
+
+#include <stdexcept>
+
+namespace adaptsph {
+
+const std::vector<FieldSpec>& standard_fields() {
+  static const std::vector<FieldSpec> fields = {
+      {"position", FieldKind::vector, "particle position (m)"},
+      {"velocity", FieldKind::vector, "particle velocity (m/s)"},
+      {"acceleration", FieldKind::vector, "acceleration summed over all forces (m/s^2)", true},
+      {"mass", FieldKind::scalar, "particle mass (kg)"},
+      {"h", FieldKind::scalar, "smoothing length (m)"},
+      {"density", FieldKind::scalar, "mass density (kg/m^3)"},
+      {"density_rate", FieldKind::scalar, "rate of density from the continuity equation (kg/m^3/s)", true},
+      {"pressure", FieldKind::scalar, "pressure (Pa)"},
+      {"stress", FieldKind::tensor, "deviatoric Cauchy stress (Pa)"},
+      {"von_mises", FieldKind::scalar, "von Mises equivalent stress (Pa)"},
+      {"plastic_strain", FieldKind::scalar, "equivalent plastic strain (1)"},
+      {"damage", FieldKind::scalar, "damage variable D in [0, 1]"},
+      {"temperature", FieldKind::scalar, "temperature (K)"},
+  };
+  return fields;
+}
+
+const FieldSpec* find_standard_field(const std::string& name) {
+  for (const auto& f : standard_fields())
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+Particles::Particles(int dimension) : dimension_(dimension) {
+  if (dimension != 2 && dimension != 3) throw std::invalid_argument("particles are 2D or 3D");
+  for (const char* core : {"position", "velocity", "mass", "h"}) add_field(*find_standard_field(core));
+}
+
+FieldArray& Particles::add_field(const FieldSpec& spec) {
+  auto it = fields_.find(spec.name);
+  if (it != fields_.end()) return it->second;
+  FieldArray f;
+  f.spec = spec;
+  f.components = spec.kind == FieldKind::scalar ? 1 : spec.kind == FieldKind::vector ? dimension_ : dimension_ * dimension_;
+  f.data.assign(size() * f.components, 0.0);
+  return fields_.emplace(spec.name, std::move(f)).first->second;
+}
+
+FieldArray& Particles::field(const std::string& name) {
+  auto it = fields_.find(name);
+  if (it == fields_.end()) throw std::logic_error("particle field '" + name + "' was never declared by a module");
+  return it->second;
+}
+
+const FieldArray& Particles::field(const std::string& name) const {
+  return const_cast<Particles*>(this)->field(name);
+}
+
+std::vector<std::string> Particles::field_names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, f] : fields_) out.push_back(name);
+  return out;
+}
+
+std::size_t Particles::append(std::size_t n) {
+  std::size_t first = size();
+  for (std::size_t i = 0; i < n; ++i) {
+    id.push_back(next_id_);
+    origin.push_back(next_id_);
+    ++next_id_;
+  }
+  level.resize(first + n, 0);
+  group.resize(first + n, 0);
+  for (auto& [name, f] : fields_) f.data.resize((first + n) * f.components, 0.0);
+  return first;
+}
+
+void Particles::remove(const std::vector<char>& flags) {
+  if (flags.size() != size()) throw std::logic_error("Particles::remove: one flag per particle is needed");
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (flags[i]) continue;
+    if (out != i) {
+      id[out] = id[i];
+      origin[out] = origin[i];
+      level[out] = level[i];
+      group[out] = group[i];
+      for (auto& [name, f] : fields_)
+        for (int c = 0; c < f.components; ++c) f.data[out * f.components + c] = f.data[i * f.components + c];
+    }
+    ++out;
+  }
+  id.resize(out);
+  origin.resize(out);
+  level.resize(out);
+  group.resize(out);
+  for (auto& [name, f] : fields_) f.data.resize(out * f.components);
+}
+
+int Particles::group_index(const std::string& name) {
+  int g = find_group(name);
+  if (g >= 0) return g;
+  group_names_.push_back(name);
+  return static_cast<int>(group_names_.size()) - 1;
+}
+
+int Particles::find_group(const std::string& name) const {
+  for (std::size_t i = 0; i < group_names_.size(); ++i)
+    if (group_names_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace adaptsph

@@ -1,0 +1,368 @@
+#include <adaptsph/setup.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ostream>
+
+namespace adaptsph {
+
+namespace fs = std::filesystem;
+
+const std::vector<BlockRule>& deck_layout() {
+  using K = BlockRule::Kind;
+  static const std::vector<BlockRule> rules = {
+      {"Problem", K::settings, "", "spatial dimension, end time, output directory"},
+      {"Plugins", K::settings, "", "extra module libraries to search"},
+      {"Kernel", K::module, "kernel", "the SPH kernel"},
+      {"Integrator", K::module, "integrator", "the time integration scheme"},
+      {"Geometry", K::collection, "geometry", "bodies of particles, one per sub-block"},
+      {"Conditions", K::collection, "condition", "initial and boundary conditions, body forces"},
+      {"Materials", K::group, "", "one sub-block per material"},
+      {"Materials/*", K::group, "", "a material's models"},
+      {"Materials/*/EOS", K::module, "eos", "equation of state"},
+      {"Materials/*/Strength", K::module, "strength", "deviatoric strength model"},
+      {"Materials/*/Damage", K::module, "damage", "damage model"},
+      {"Contact", K::collection, "contact", "contact models, one per sub-block"},
+      {"Refinement", K::group, "", "adaptive refinement"},
+      {"Refinement/Criteria", K::collection, "refinement_criterion", "when a particle is refined"},
+      {"Refinement/Pattern", K::module, "refinement_pattern", "where its children go"},
+      {"Coarsening", K::group, "", "adaptive coarsening"},
+      {"Coarsening/Criteria", K::collection, "coarsening_criterion", "when particles are merged"},
+      {"Coarsening/Strategy", K::module, "coarsening_strategy", "which particles merge"},
+      {"Outputs", K::collection, "output", "output writers, one per sub-block"},
+  };
+  return rules;
+}
+
+const Schema& framework_schema(const std::string& block) {
+  static const Schema problem = [] {
+    Schema s("framework", "Problem", "What is simulated and for how long.");
+    s.integer("dimension", "spatial dimension of the problem: 2 or 3").at_least(2).at_most(3);
+    s.real("end_time", dim::time, "simulated time at which the run ends").above(0);
+    s.integer("max_steps", "the run also stops after this many steps").optional("1e9").at_least(1);
+    s.string("name", "name of the run (default: the deck file's name)").optional();
+    s.string("output_directory", "where output goes (default: <name>-output in the working directory)").optional();
+    return s;
+  }();
+  static const Schema plugins = [] {
+    Schema s("framework", "Plugins", "Module libraries beyond the built-in ones.");
+    s.names("paths", "directories or library files to search for modules, relative to the deck file").optional("");
+    return s;
+  }();
+  if (block == "Problem") return problem;
+  if (block == "Plugins") return plugins;
+  throw std::logic_error("no framework schema for [" + block + "]");
+}
+
+namespace {
+
+bool matches(const std::string& pattern, const std::string& path) {
+  std::size_t a = 0, b = 0;
+  for (;;) {
+    std::size_t pa = pattern.find('/', a), pb = path.find('/', b);
+    std::string sa = pattern.substr(a, pa == std::string::npos ? std::string::npos : pa - a);
+    std::string sb = path.substr(b, pb == std::string::npos ? std::string::npos : pb - b);
+    if (sa != "*" && sa != sb) return false;
+    if ((pa == std::string::npos) != (pb == std::string::npos)) return false;
+    if (pa == std::string::npos) return true;
+    a = pa + 1;
+    b = pb + 1;
+  }
+}
+
+const BlockRule* rule_for(const std::string& path) {
+  for (const auto& r : deck_layout())
+    if (matches(r.pattern, path)) return &r;
+  return nullptr;
+}
+
+// Names a block could have below `parent` ("*" rules accept any name).
+std::vector<std::string> allowed_children(const std::string& parent) {
+  std::vector<std::string> out;
+  for (const auto& r : deck_layout()) {
+    std::size_t slash = r.pattern.rfind('/');
+    std::string dir = slash == std::string::npos ? "" : r.pattern.substr(0, slash);
+    std::string leaf = slash == std::string::npos ? r.pattern : r.pattern.substr(slash + 1);
+    if (leaf != "*" && (dir.empty() ? parent.empty() : !parent.empty() && matches(dir, parent))) out.push_back(leaf);
+  }
+  return out;
+}
+
+struct ModuleBlock {
+  const DeckBlock* block;
+  std::string category;
+};
+
+// Walks the deck and finds each module block; layout errors go into `diag`.
+void collect(const DeckBlock& b, std::vector<ModuleBlock>& found, Diagnostics& diag) {
+  for (const auto& child : b.children) {
+    const BlockRule* r = rule_for(child.path);
+    const BlockRule* parent = b.path.empty() ? nullptr : rule_for(b.path);
+    if (parent && parent->kind == BlockRule::Kind::collection) {
+      found.push_back({&child, parent->category});
+      continue;
+    }
+    if (!r) {
+      diag.error(child.location, "unknown block [" + child.path + "]")
+          .notes.push_back(suggestion_note(child.name, allowed_children(b.path),
+                                           b.path.empty() ? "top-level blocks" : "blocks in [" + b.path + "]"));
+      continue;
+    }
+    switch (r->kind) {
+      case BlockRule::Kind::module:
+        found.push_back({&child, r->category});
+        break;
+      case BlockRule::Kind::collection:
+      case BlockRule::Kind::group:
+        for (const auto& e : child.entries)
+          diag.error(e.key_location, "[" + child.path + "] holds only sub-blocks, but sets '" + e.key + "'")
+              .notes.push_back(r->kind == BlockRule::Kind::collection
+                                   ? "put it inside a sub-block: [" + child.name + "] [name] type = ... " + e.key + " = ... [] []"
+                                   : "allowed blocks here: " + join(allowed_children(child.path)));
+        collect(child, found, diag);
+        break;
+      case BlockRule::Kind::settings:
+        break;  // validated by Plan::build
+    }
+  }
+}
+
+// Module blocks may not contain sub-blocks (a module's parameters are flat).
+void reject_sub_blocks(const DeckBlock& b, Diagnostics& diag) {
+  for (const auto& c : b.children)
+    diag.error(c.location, "[" + b.path + "] is a module block and cannot contain [" + c.name + "]");
+}
+
+int category_order(const std::string& c) {
+  if (c == "geometry") return 0;
+  if (c == "condition") return 1;
+  return 2;
+}
+
+}  // namespace
+
+std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLoader& loader) {
+  auto plan = std::make_unique<Plan>();
+  Diagnostics diag;
+  plan->variables = DeckVariables::from_deck(deck.root, diag);
+
+  // [Problem] first: the spatial dimension shapes every vector parameter.
+  ValidationContext ctx{&plan->variables, 3};
+  const DeckBlock* problem = deck.root.child("Problem");
+  ProblemSettings& s = plan->settings;
+  std::string stem = fs::path(deck.main_file).stem().string();
+  s.deck_directory = fs::path(deck.main_file).parent_path();
+  if (!problem) {
+    diag.error(SourceLocation{}, "the deck has no [Problem] block")
+        .notes.push_back("add: [Problem] dimension = 2 end_time = 1 ms []");
+  } else {
+    Params p = validate(*problem, framework_schema("Problem"), ctx, diag);
+    reject_sub_blocks(*problem, diag);
+    if (p.has("dimension")) s.dimension = static_cast<int>(p.integer("dimension"));
+    if (p.has("end_time")) s.end_time = p.real("end_time");
+    if (p.has("max_steps")) s.max_steps = p.integer("max_steps");
+    s.name = p.has("name") ? p.string("name") : stem;
+    s.output_directory = p.has("output_directory") ? fs::path(p.string("output_directory")) : fs::path(s.name + "-output");
+  }
+  ctx.dimension = s.dimension;
+
+  if (const DeckBlock* plugins = deck.root.child("Plugins")) {
+    Params p = validate(*plugins, framework_schema("Plugins"), ctx, diag);
+    reject_sub_blocks(*plugins, diag);
+    if (p.has("paths"))
+      for (const auto& path : p.names("paths")) {
+        fs::path full = fs::path(path).is_absolute() ? fs::path(path) : s.deck_directory / path;
+        std::error_code ec;
+        if (!fs::exists(full, ec)) {
+          diag.error(p.where("paths"), "[Plugins] 'paths': '" + full.string() + "' does not exist");
+          continue;
+        }
+        loader.add_path(full);
+      }
+  }
+
+  std::vector<ModuleBlock> blocks;
+  collect(deck.root, blocks, diag);
+
+  // Load only the libraries providing the names this deck uses.
+  std::set<ModuleName> wanted;
+  for (const auto& mb : blocks)
+    if (const DeckEntry* t = mb.block->find("type")) wanted.insert({mb.category, expand_references(t->value, plan->variables)});
+  std::set<ModuleName> missing;
+  try {
+    missing = loader.load_providers(wanted);
+  } catch (const InputError& e) {
+    diag.append(e.diagnostics());
+    throw InputError(diag);
+  }
+
+  std::map<ModuleName, std::string> available;
+  try {
+    available = loader.available();
+  } catch (const InputError&) {
+  }
+
+  struct Pending {
+    const DeckBlock* block;
+    const ModuleEntry* entry;
+    Params params;
+  };
+  std::vector<Pending> pending;
+  for (const auto& mb : blocks) {
+    const DeckBlock& b = *mb.block;
+    reject_sub_blocks(b, diag);
+    const DeckEntry* t = b.find("type");
+    if (!t) {
+      std::vector<std::string> names;
+      for (const auto& [n, file] : available)
+        if (n.first == mb.category) names.push_back(n.second);
+      diag.error(b.location, "[" + b.path + "] needs 'type = ...' naming a " + mb.category + " module")
+          .notes.push_back(names.empty() ? "no " + mb.category + " module is available"
+                                         : mb.category + " modules: " + join(names));
+      continue;
+    }
+    std::string type = expand_references(t->value, plan->variables);
+    const ModuleEntry* entry = registry.find(mb.category, type);
+    if (!entry) {
+      std::vector<std::string> names;
+      for (const auto& [n, file] : available)
+        if (n.first == mb.category) names.push_back(n.second);
+      auto& d = diag.error(t->value_location, "[" + b.path + "] there is no " + mb.category + " module '" + type + "'");
+      d.notes.push_back(names.empty() ? "no " + mb.category + " module is available on the module path"
+                                      : suggestion_note(type, names, mb.category + " modules"));
+      // A module of that name in another category is a likely slip.
+      for (const auto& [n, file] : available)
+        if (n.second == type && n.first != mb.category)
+          d.notes.push_back("'" + type + "' is a " + n.first + " module (in " + fs::path(file).filename().string() +
+                            "); it belongs in a " + n.first + " block");
+      continue;
+    }
+    Params p = validate(b, entry->schema, ctx, diag, {"type"});
+    pending.push_back({&b, entry, std::move(p)});
+  }
+  (void)missing;
+  if (diag.has_errors()) throw InputError(diag);
+
+  // Build the modules; a constructor may still refuse a combination of values.
+  for (auto& pe : pending) {
+    ModuleInstance mi;
+    mi.block_path = pe.block->path;
+    mi.category = pe.entry->schema.category;
+    mi.type = pe.entry->schema.name;
+    mi.params = std::move(pe.params);
+    try {
+      mi.module = registry.create(*pe.entry, ModuleArgs{mi.params, pe.block->path, pe.block->name, s.dimension});
+      mi.module->declare(mi.declaration);
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+      continue;
+    } catch (const std::exception& e) {
+      diag.error(pe.block->location, "[" + pe.block->path + "] " + mi.label() + ": " + e.what());
+      continue;
+    }
+    plan->modules.push_back(std::move(mi));
+  }
+  if (diag.has_errors()) throw InputError(diag);
+
+  std::stable_sort(plan->modules.begin(), plan->modules.end(), [](const ModuleInstance& a, const ModuleInstance& b) {
+    return category_order(a.category) < category_order(b.category);
+  });
+  for (auto& m : plan->modules) plan->scheduler.add(*m.module, m.declaration, m.label());
+  Diagnostics fields = plan->scheduler.check_fields({"position", "velocity", "mass", "h"});
+  if (fields.has_errors()) throw InputError(fields);
+  return plan;
+}
+
+namespace {
+
+// Stops the run at the first particle whose state is not finite, naming it.
+void check_finite(const Simulation& sim) {
+  const Particles& p = sim.particles;
+  for (const char* name : {"position", "velocity"}) {
+    const FieldArray& f = p.field(name);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int c = 0; c < f.components; ++c)
+        if (!std::isfinite(f.at(i)[c]))
+          throw RunError("step " + std::to_string(sim.step) + ", t = " + std::to_string(sim.time) + " s: particle id " +
+                         std::to_string(p.id[i]) + " has a non-finite " + name +
+                         "; the run is unstable (reduce the time step or check the material data)");
+  }
+}
+
+}  // namespace
+
+RunSummary run(Plan& plan, std::ostream& log) {
+  auto wall_start = std::chrono::steady_clock::now();
+  Simulation sim(plan.settings, plan.variables);
+  sim.set_log(log);
+  for (const auto& spec : plan.scheduler.fields()) sim.particles.add_field(spec);
+  std::error_code ec;
+  fs::create_directories(sim.output_directory(), ec);
+  if (ec) throw RunError("cannot create output directory '" + sim.output_directory().string() + "': " + ec.message());
+
+  std::vector<FieldArray*> reset;
+  auto prepare_reset = [&] {
+    reset.clear();
+    for (const auto& name : sim.particles.field_names()) {
+      FieldArray& f = sim.particles.field(name);
+      if (f.spec.reset_each_step) reset.push_back(&f);
+    }
+  };
+  auto evaluate_forces = [&] {
+    for (FieldArray* f : reset) std::fill(f->data.begin(), f->data.end(), 0.0);
+    for (Stage s : {Stage::neighbour_search, Stage::density, Stage::equation_of_state, Stage::strength, Stage::damage,
+                    Stage::acceleration, Stage::contact})
+      plan.scheduler.run_stage(s, sim);
+  };
+  auto finish_all = [&] {
+    for (auto& m : plan.modules) m.module->finish(sim);
+  };
+
+  try {
+    for (auto& m : plan.modules) m.module->setup(sim);
+    prepare_reset();
+    if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
+    log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
+        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s\n";
+    evaluate_forces();
+    plan.scheduler.run_stage(Stage::diagnostics, sim);
+    plan.scheduler.run_stage(Stage::output, sim);
+    const double end = plan.settings.end_time;
+    while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
+      double dt = std::numeric_limits<double>::infinity();
+      for (auto& m : plan.modules) dt = std::min(dt, m.module->stable_time_step(sim));
+      if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
+      if (!(dt > end * 1e-15))
+        throw RunError("step " + std::to_string(sim.step) + ", t = " + std::to_string(sim.time) +
+                       " s: the time step collapsed to " + std::to_string(dt) + " s");
+      sim.dt = std::min(dt, end - sim.time);
+      plan.scheduler.run_stage(Stage::predict, sim);
+      evaluate_forces();
+      plan.scheduler.run_stage(Stage::integration, sim);
+      sim.time += sim.dt;
+      ++sim.step;
+      check_finite(sim);
+      plan.scheduler.run_stage(Stage::refinement, sim);
+      plan.scheduler.run_stage(Stage::coarsening, sim);
+      if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
+      plan.scheduler.run_stage(Stage::diagnostics, sim);
+      plan.scheduler.run_stage(Stage::output, sim);
+    }
+  } catch (...) {
+    finish_all();
+    throw;
+  }
+  finish_all();
+  RunSummary r;
+  r.steps = sim.step;
+  r.time = sim.time;
+  r.particles = sim.particles.size();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time\n";
+  plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
+  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << '\n';
+  return r;
+}
+
+}  // namespace adaptsph

@@ -1,0 +1,408 @@
+#include <adaptsph/values.hpp>
+
+#include <muParser.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <regex>
+
+namespace adaptsph {
+
+namespace {
+
+bool blank(char c) { return c == ' ' || c == '\t'; }
+
+std::string trim(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && blank(s[a])) ++a;
+  while (b > a && blank(s[b - 1])) --b;
+  return s.substr(a, b - a);
+}
+
+// "${name}" -> name (numeric variables become expression variables), or the text of `vars`.
+std::string substitute(const std::string& text, const DeckVariables& vars, bool numeric_context) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (text.compare(i, 2, "${") == 0) {
+      std::size_t close = text.find('}', i + 2);
+      if (close == std::string::npos) throw ValueError("'${' without a closing '}'", static_cast<int>(i));
+      std::string name = text.substr(i + 2, close - i - 2);
+      const auto* v = vars.find(name);
+      if (!v)
+        throw ValueError("'${" + name + "}' names no deck variable", static_cast<int>(i),
+                         {vars.names().empty() ? "the deck defines no variables"
+                                               : suggestion_note(name, vars.names(), "variables")});
+      out += numeric_context && v->numeric ? name : v->text;
+      i = close + 1;
+    } else {
+      out += text[i++];
+    }
+  }
+  return out;
+}
+
+// One muParser evaluation set-up: deck variables bound as scaled variables so the result's
+// dimension can be inferred by rescaling the base units (dimensional analysis by evaluation).
+struct Evaluator {
+  mu::Parser parser;
+  std::vector<double> values;      // what the parser reads
+  std::vector<double> base;        // SI values
+  std::vector<Dimension> dims;
+  std::vector<std::string> names;
+
+  void bind(const std::string& name, double si, Dimension d) {
+    names.push_back(name);
+    base.push_back(si);
+    dims.push_back(d);
+  }
+
+  void setup(const DeckVariables& vars, bool with_coordinates, const std::string& expr) {
+    for (const auto& v : vars.all())
+      if (v.numeric) bind(v.name, v.quantity.value, v.quantity.dimension);
+    if (with_coordinates) {
+      // Probe point for dimension inference; the values are arbitrary but generic.
+      bind("x", 0.3117, dim::length);
+      bind("y", 0.5281, dim::length);
+      bind("z", 0.7349, dim::length);
+      bind("t", 0.4127, dim::time);
+    }
+    values = base;
+    parser.DefineConst("pi", 3.14159265358979323846);
+    for (std::size_t i = 0; i < names.size(); ++i) parser.DefineVar(names[i], &values[i]);
+    parser.SetExpr(expr);
+  }
+
+  double eval() {
+    double r = parser.Eval();
+    return r;
+  }
+
+  Quantity infer() {
+    values = base;
+    double f0 = eval();
+    if (!std::isfinite(f0)) throw ValueError("the value is not a finite number");
+    Quantity q{f0, dim::none, true};
+    auto used = parser.GetUsedVar();
+    bool any_dimensioned = false;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (used.count(names[i]) && !dims[i].dimensionless()) any_dimensioned = true;
+    if (!any_dimensioned) return q;
+    if (f0 == 0.0) return Quantity{0.0, dim::none, false};
+    const double scale[4] = {2.0, 3.0, 5.0, 7.0};
+    int exps[4];
+    for (int b = 0; b < 4; ++b) {
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        int e = b == 0 ? dims[i].length : b == 1 ? dims[i].mass : b == 2 ? dims[i].time : dims[i].temperature;
+        values[i] = base[i] * std::pow(scale[b], e);
+      }
+      double f1 = eval();
+      double e = std::log(std::fabs(f1 / f0)) / std::log(scale[b]);
+      if (!std::isfinite(e) || std::fabs(e - std::round(e)) > 1e-6 || f1 / f0 < 0)
+        throw ValueError("the expression adds or compares quantities of different dimensions");
+      exps[b] = static_cast<int>(std::round(e));
+    }
+    values = base;
+    q.dimension = Dimension{exps[0], exps[1], exps[2], exps[3]};
+    return q;
+  }
+};
+
+ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::string>& names) {
+  std::vector<std::string> notes;
+  if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
+    std::string tok = e.GetToken();
+    std::string near = nearest(tok, names);
+    notes.push_back("'" + tok + "' is not a variable, function or unit" +
+                    (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
+  }
+  std::string msg = e.GetMsg();
+  return ValueError("cannot evaluate '" + e.GetExpr() + "': " + msg, static_cast<int>(e.GetPos()), notes);
+}
+
+// Splits "expr unit" into its parts; the unit part may be empty.
+struct Split {
+  std::string expr;
+  std::optional<Unit> unit;
+  std::string unit_text;
+};
+
+bool looks_numeric(const std::string& s) {
+  static const std::regex num(R"(^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$)");
+  return std::regex_match(s, num);
+}
+
+Split split_unit(const std::string& text) {
+  std::string t = trim(text);
+  // "10mm", "1.5e3Pa": a unit glued to a number.
+  static const std::regex glued(R"(^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)([A-Za-z\xC2\xCE\xB0].*)$)");
+  std::smatch m;
+  if (std::regex_match(t, m, glued)) {
+    if (auto u = parse_unit(m[2].str())) return {m[1].str(), u, m[2].str()};
+  }
+  // Leftmost whitespace split whose right side is a unit and whose left side is not empty.
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!blank(t[i])) continue;
+    std::string left = trim(t.substr(0, i)), right = trim(t.substr(i));
+    if (left.empty() || right.empty()) continue;
+    char last = left.back();
+    if (last == '*' || last == '/' || last == '+' || last == '-' || last == '^' || last == '(' || last == ',') continue;
+    if (auto u = parse_unit(right)) return {left, u, right};
+  }
+  return {t, std::nullopt, {}};
+}
+
+Quantity evaluate_component(const std::string& text, const DeckVariables& vars) {
+  Split s = split_unit(text);
+  if (s.expr.empty()) throw ValueError("a number is missing");
+  Evaluator ev;
+  Quantity q;
+  try {
+    ev.setup(vars, false, s.expr);
+    q = ev.infer();
+  } catch (const mu::ParserError& e) {
+    throw from_parser_error(e, ev.names);
+  }
+  if (s.unit) {
+    if (q.dimension_known && !q.dimension.dimensionless())
+      throw ValueError("'" + s.expr + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
+                       "' would multiply it");
+    q.value = q.value * s.unit->factor + s.unit->offset;
+    q.dimension = s.unit->dimension;
+    q.dimension_known = true;
+  }
+  if (!std::isfinite(q.value)) throw ValueError("the value is not a finite number");
+  return q;
+}
+
+}  // namespace
+
+const DeckVariables::Variable* DeckVariables::find(const std::string& name) const {
+  for (const auto& v : vars_)
+    if (v.name == name) return &v;
+  return nullptr;
+}
+
+std::vector<std::string> DeckVariables::names() const {
+  std::vector<std::string> out;
+  for (const auto& v : vars_) out.push_back(v.name);
+  return out;
+}
+
+DeckVariables DeckVariables::from_deck(const DeckBlock& root, Diagnostics& diag) {
+  DeckVariables vars;
+  static const std::vector<std::string> reserved = {"x", "y", "z", "t", "pi"};
+  for (const auto& e : root.entries) {
+    if (std::find(reserved.begin(), reserved.end(), e.key) != reserved.end()) {
+      diag.error(e.key_location, "'" + e.key + "' cannot be a deck variable: expressions use it for " +
+                                     (e.key == "t" ? "time" : e.key == "pi" ? "the number pi" : "a coordinate"));
+      continue;
+    }
+    Variable v;
+    v.name = e.key;
+    try {
+      v.text = expand_references(e.value, vars);
+    } catch (const ValueError& err) {
+      auto& d = diag.error(e.value_location, "[variables] '" + e.key + "': " + err.what());
+      d.notes = err.notes;
+      continue;
+    }
+    // A variable is numeric when it evaluates; otherwise it is text (a name, a file).
+    try {
+      v.quantity = evaluate_scalar(e.value, vars);
+      v.numeric = true;
+    } catch (const ValueError&) {
+      v.numeric = false;
+    }
+    vars.add(std::move(v));
+  }
+  return vars;
+}
+
+std::string expand_references(const std::string& text, const DeckVariables& vars) {
+  return substitute(text, vars, false);
+}
+
+Quantity evaluate_scalar(const std::string& text, const DeckVariables& vars) {
+  std::string expanded = substitute(text, vars, true);
+  if (trim(expanded).empty()) throw ValueError("the value is empty");
+  return evaluate_component(expanded, vars);
+}
+
+std::vector<std::string> split_components(const std::string& text) {
+  std::vector<std::string> out;
+  if (text.find(',') != std::string::npos) {
+    std::size_t start = 0;
+    int depth = 0;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+      if (i < text.size() && text[i] == '(') ++depth;
+      if (i < text.size() && text[i] == ')') --depth;
+      if (i == text.size() || (text[i] == ',' && depth == 0)) {
+        out.push_back(trim(text.substr(start, i - start)));
+        start = i + 1;
+      }
+    }
+    return out;
+  }
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && blank(text[i])) ++i;
+    std::size_t start = i;
+    while (i < text.size() && !blank(text[i])) ++i;
+    if (i > start) out.push_back(text.substr(start, i - start));
+  }
+  return out;
+}
+
+std::vector<Quantity> evaluate_vector(const std::string& text, const DeckVariables& vars) {
+  std::string expanded = substitute(text, vars, true);
+  std::vector<std::string> parts = split_components(expanded);
+  std::optional<Unit> shared;
+  std::string shared_text;
+  if (expanded.find(',') == std::string::npos && parts.size() > 1) {
+    // A trailing unit ("0 0 -9.81 m/s^2") applies to every component that has none.
+    for (std::size_t k = 1; k < parts.size(); ++k) {
+      if (looks_numeric(parts[k])) continue;
+      std::string tail;
+      for (std::size_t j = k; j < parts.size(); ++j) tail += (j > k ? " " : "") + parts[j];
+      if (auto u = parse_unit(tail)) {
+        shared = u;
+        shared_text = tail;
+        parts.resize(k);
+        break;
+      }
+    }
+  }
+  std::vector<Quantity> out;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    if (parts[k].empty()) throw ValueError("component " + std::to_string(k + 1) + " is empty");
+    Quantity q;
+    try {
+      q = evaluate_component(parts[k], vars);
+    } catch (const ValueError& e) {
+      throw ValueError("component " + std::to_string(k + 1) + ": " + e.what(), -1, e.notes);
+    }
+    if (shared && (!q.dimension_known || q.dimension.dimensionless())) {
+      q.value = q.value * shared->factor + shared->offset;
+      q.dimension = shared->dimension;
+      q.dimension_known = true;
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+// ---- compiled expressions of x, y, z, t ----
+
+struct Expression::Impl {
+  std::string text;      // as written
+  std::string expr;      // without the unit suffix
+  Unit unit;
+  bool has_unit = false;
+  DeckVariables vars;
+  Evaluator ev;
+  std::size_t ix = 0;    // index of x in ev.values; y, z, t follow
+
+  void build() {
+    ev = Evaluator{};
+    ev.setup(vars, true, expr);
+    ix = ev.names.size() - 4;
+    ev.parser.Eval();  // parse now, so errors surface when the deck is read
+  }
+};
+
+Expression::Expression(const std::string& text, const DeckVariables& vars) : impl_(std::make_unique<Impl>()) {
+  impl_->text = text;
+  impl_->vars = vars;
+  Split s = split_unit(substitute(text, vars, true));
+  if (s.expr.empty()) throw ValueError("the expression is empty");
+  impl_->expr = s.expr;
+  if (s.unit) {
+    impl_->unit = *s.unit;
+    impl_->has_unit = true;
+  }
+  try {
+    impl_->build();
+    Quantity q = impl_->ev.infer();
+    if (s.unit && q.dimension_known && !q.dimension.dimensionless())
+      throw ValueError("'" + s.expr + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
+                       "' would multiply it");
+  } catch (const mu::ParserError& e) {
+    throw from_parser_error(e, impl_->ev.names);
+  }
+}
+
+Expression::Expression(const Expression& o) : impl_(std::make_unique<Impl>()) {
+  impl_->text = o.impl_->text;
+  impl_->expr = o.impl_->expr;
+  impl_->unit = o.impl_->unit;
+  impl_->has_unit = o.impl_->has_unit;
+  impl_->vars = o.impl_->vars;
+  impl_->build();
+}
+Expression& Expression::operator=(const Expression& o) {
+  if (this != &o) *this = Expression(o);
+  return *this;
+}
+Expression::Expression(Expression&&) noexcept = default;
+Expression& Expression::operator=(Expression&&) noexcept = default;
+Expression::~Expression() = default;
+
+double Expression::operator()(double x, double y, double z, double t) const {
+  auto& v = impl_->ev.values;
+  v[impl_->ix] = x;
+  v[impl_->ix + 1] = y;
+  v[impl_->ix + 2] = z;
+  v[impl_->ix + 3] = t;
+  double r = impl_->ev.parser.Eval();
+  return impl_->has_unit ? r * impl_->unit.factor + impl_->unit.offset : r;
+}
+
+const std::string& Expression::text() const { return impl_->text; }
+
+Quantity Expression::probe() const {
+  Quantity q = impl_->ev.infer();
+  if (impl_->has_unit) {
+    q.value = q.value * impl_->unit.factor + impl_->unit.offset;
+    q.dimension = impl_->unit.dimension;
+    q.dimension_known = true;
+  }
+  return q;
+}
+
+bool Expression::uses_space() const {
+  auto used = impl_->ev.parser.GetUsedVar();
+  return used.count("x") || used.count("y") || used.count("z");
+}
+bool Expression::uses_time() const { return impl_->ev.parser.GetUsedVar().count("t") > 0; }
+
+std::array<double, 3> VectorExpression::operator()(const std::array<double, 3>& x, double t) const {
+  std::array<double, 3> out{0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < components.size() && i < 3; ++i) out[i] = components[i](x, t);
+  return out;
+}
+
+bool parse_bool(const std::string& text) {
+  std::string t = trim(text);
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (t == "true" || t == "yes" || t == "on" || t == "1") return true;
+  if (t == "false" || t == "no" || t == "off" || t == "0") return false;
+  throw ValueError("'" + text + "' is not a boolean; use true or false");
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text + " ") {
+    if (blank(c) || c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace adaptsph

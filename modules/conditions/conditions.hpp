@@ -1,0 +1,7 @@
+#pragma once
+#include <adaptsph/registry.hpp>
+
+namespace adaptsph::conditions {
+void register_gravity(Registrar&);
+void register_initial_velocity(Registrar&);
+}  // namespace adaptsph::conditions

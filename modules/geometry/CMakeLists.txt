@@ -1,0 +1,1 @@
+adaptsph_builtin_family(adaptsph_geometry SOURCES box.cpp)

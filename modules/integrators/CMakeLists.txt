@@ -1,0 +1,1 @@
+adaptsph_builtin_family(adaptsph_integrators SOURCES leapfrog.cpp)

@@ -1,0 +1,61 @@
+// integrator/leapfrog: kick-drift-kick leapfrog (velocity Verlet), symplectic and second order.
+//   predict:     v += a dt/2;  x += v dt
+//   (forces at the new positions)
+//   integration: v += a dt/2
+#include <adaptsph/plugin.hpp>
+#include <adaptsph/simulation.hpp>
+
+#include <limits>
+
+namespace adaptsph {
+namespace {
+
+class Leapfrog : public Module {
+ public:
+  explicit Leapfrog(const ModuleArgs& a)
+      : dt_(a.params.has("dt") ? a.params.real("dt") : std::numeric_limits<double>::infinity()) {}
+
+  void declare(ModuleDeclaration& d) const override {
+    d.runs_at(Stage::predict).reads({"velocity", "acceleration"}).writes({"position", "velocity"});
+    d.runs_at(Stage::integration).reads({"acceleration"}).writes({"velocity"});
+  }
+
+  double stable_time_step(const Simulation&) const override { return dt_; }
+
+  void run(Stage stage, Simulation& sim) override {
+    Particles& p = sim.particles;
+    const std::size_t n = p.size() * p.dimension();
+    double* x = p.field("position").data.data();
+    double* v = p.field("velocity").data.data();
+    const double* a = p.field("acceleration").data.data();
+    const double half = 0.5 * sim.dt;
+    const double dt = sim.dt;
+    if (stage == Stage::predict) {
+#pragma omp parallel for
+      for (std::size_t k = 0; k < n; ++k) {
+        v[k] += half * a[k];
+        x[k] += dt * v[k];
+      }
+    } else {
+#pragma omp parallel for
+      for (std::size_t k = 0; k < n; ++k) v[k] += half * a[k];
+    }
+  }
+
+ private:
+  double dt_;
+};
+
+void register_integrators(Registrar& r) {
+  Schema s("integrator", "leapfrog",
+           "Kick-drift-kick leapfrog (velocity Verlet): symplectic, second order, one force evaluation per step.");
+  s.real("dt", dim::time, "fixed time step; without it the step is the smallest the other modules allow")
+      .optional()
+      .above(0);
+  r.add<Leapfrog>(std::move(s));
+}
+
+}  // namespace
+}  // namespace adaptsph
+
+ADAPTSPH_PLUGIN(adaptsph::register_integrators)
