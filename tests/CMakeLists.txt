@@ -1,1 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Tests share one module-index cache inside the build tree, never the user's.
+set(ADAPTSPH_TEST_ENV "ADAPTSPH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache;ADAPTSPH_MODULE_PATH=")
+
+# adaptsph_test(<name> SOURCES ... [LIBRARIES ...]): one GoogleTest executable, its tests
+# registered with CTest one by one.
+function(adaptsph_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE framework GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ADAPTSPH_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    ADAPTSPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(deck)       # deck language, units, expressions, schemas, malformed decks
+add_subdirectory(framework)  # registry, module loader, scheduler, command line, docs
+add_subdirectory(sdk)        # install + out-of-tree plugin
+add_subdirectory(fuzz)       # libFuzzer target for the deck parser
