@@ -259,20 +259,30 @@ std::vector<Quantity> evaluate_vector(const std::string& text, const DeckVariabl
   std::string expanded = substitute(text, vars, true);
   std::vector<std::string> parts = split_components(expanded);
   std::optional<Unit> shared;
-  std::string shared_text;
   if (expanded.find(',') == std::string::npos && parts.size() > 1) {
-    // A trailing unit ("0 0 -9.81 m/s^2") applies to every component that has none.
-    for (std::size_t k = 1; k < parts.size(); ++k) {
-      if (looks_numeric(parts[k])) continue;
-      std::string tail;
-      for (std::size_t j = k; j < parts.size(); ++j) tail += (j > k ? " " : "") + parts[j];
-      if (auto u = parse_unit(tail)) {
-        shared = u;
-        shared_text = tail;
-        parts.resize(k);
-        break;
+    // Whitespace-separated: a unit token belongs to the number before it ("1 mm 2 mm"); a single
+    // unit at the very end applies to every component ("0 0 -9.81 m/s^2").
+    std::vector<std::string> merged;
+    int unit_tokens = 0;
+    bool last_is_unit = false;
+    for (const auto& tok : parts) {
+      last_is_unit = !merged.empty() && !looks_numeric(tok) && parse_unit(tok).has_value();
+      if (last_is_unit) {
+        merged.back() += " " + tok;
+        ++unit_tokens;
+      } else {
+        merged.push_back(tok);
       }
     }
+    if (unit_tokens == 1 && last_is_unit && merged.size() > 1) {
+      std::string& tail = merged.back();
+      std::size_t space = tail.rfind(' ');
+      shared = parse_unit(tail.substr(space + 1));
+      tail = tail.substr(0, space);
+    } else if (unit_tokens > 0 && unit_tokens < static_cast<int>(merged.size())) {
+      throw ValueError("some components have a unit and others do not; give each its unit, or one unit at the end");
+    }
+    parts = merged;
   }
   std::vector<Quantity> out;
   for (std::size_t k = 0; k < parts.size(); ++k) {

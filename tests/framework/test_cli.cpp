@@ -1,0 +1,135 @@
+// The adaptsph command line, run the way a user runs it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result sh(const std::string& args) {
+  std::string cmd = std::string(ADAPTSPH_EXE) + " " + args + " 2>&1";
+  Result r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("adaptsph-cli-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kQuickstart = std::string(ADAPTSPH_SOURCE_DIR) + "/decks/quickstart.deck";
+
+}  // namespace
+
+TEST(Cli, ListShowsEveryModuleWithItsCategory) {
+  Result r = sh("list");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* line : {"geometry:", "condition:", "integrator:", "output:"})
+    EXPECT_NE(r.output.find(line), std::string::npos) << r.output;
+  for (const char* name : {"box", "gravity", "initial_velocity", "leapfrog", "vtk"})
+    EXPECT_NE(r.output.find(std::string("  ") + name + " "), std::string::npos) << name << "\n" << r.output;
+  Result only = sh("list output");
+  EXPECT_EQ(only.status, 0);
+  EXPECT_EQ(only.output.find("geometry:"), std::string::npos) << only.output;
+  Result bad = sh("list outputs");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("did you mean 'output'"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, DescribeShowsEveryParameter) {
+  Result r = sh("describe box");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* p : {"origin", "size", "spacing", "density", "smoothing_length_factor", "real (density, kg/m^3)",
+                        "default: required", "default: 1.2"})
+    EXPECT_NE(r.output.find(p), std::string::npos) << p << "\n" << r.output;
+  EXPECT_EQ(sh("describe geometry/box").output, r.output);
+  Result miss = sh("describe bxo");
+  EXPECT_EQ(miss.status, 1);
+  EXPECT_NE(miss.output.find("did you mean 'box'"), std::string::npos) << miss.output;
+}
+
+TEST(Cli, CheckAcceptsTheQuickstartDeck) {
+  Result r = sh("check " + kQuickstart);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ok"), std::string::npos);
+}
+
+TEST(Cli, OverridesChangeTheRunWithoutEditingTheDeck) {
+  fs::path out = temp_dir("override");
+  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+                " Problem/end_time=0.1s Outputs/particles/interval=50ms");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string pvd = read(out / "particles.pvd");
+  // t = 0, 0.05, 0.1: three files.
+  const std::regex dataset("<DataSet ");
+  std::ptrdiff_t frames = std::distance(std::sregex_iterator(pvd.begin(), pvd.end(), dataset), std::sregex_iterator());
+  EXPECT_EQ(frames, 3) << pvd;
+  EXPECT_TRUE(fs::exists(out / "particles_000002.vtp"));
+  EXPECT_TRUE(fs::exists(out / "timing.csv"));
+  EXPECT_NE(r.output.find("Wall time per stage and module"), std::string::npos);
+  EXPECT_NE(r.output.find("condition/gravity [Conditions/gravity]"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+TEST(Cli, BadOverrideIsAnInputError) {
+  Result r = sh("check " + kQuickstart + " Outputs/partcles/interval=1ms");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("<command line, override 1>:1:9"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'particles'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnstableRunStopsWithDiagnosisAndKeepsOutput) {
+  fs::path out = temp_dir("unstable");
+  // A velocity near the largest double overflows the position within a few steps.
+  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+                " \"Conditions/throw/velocity=1e307, 0\" Integrator/dt=1e3s Problem/end_time=1e5s");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("non-finite position"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "particles.pvd")) << "what was written before the failure stays readable";
+  EXPECT_NE(read(out / "particles.pvd").find("particles_000000.vtp"), std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST(Cli, UnknownCommandAndMissingDeck) {
+  Result r = sh("chek deck");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("did you mean 'check'"), std::string::npos) << r.output;
+  Result m = sh("check /nonexistent/deck.deck");
+  EXPECT_EQ(m.status, 1);
+  EXPECT_NE(m.output.find("cannot open deck file '/nonexistent/deck.deck'"), std::string::npos) << m.output;
+}
+
+TEST(Cli, DocsMatchTheCommittedReference) {
+  fs::path out = temp_dir("docs") / "modules.md";
+  Result r = sh("docs -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string fresh = read(out);
+  std::string committed = read(fs::path(ADAPTSPH_SOURCE_DIR) / "docs" / "modules.md");
+  EXPECT_EQ(fresh, committed) << "docs/modules.md is out of date; regenerate it with:\n  build/bin/adaptsph docs -o "
+                                 "docs/modules.md";
+  fs::remove_all(out.parent_path());
+}
