@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs what is missing from Debian 12's apt, then configures and builds AdaptSPH in build/.
+# Safe to run again: it installs nothing that is present and rebuilds only what changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ccache pkg-config git
+  libboost-dev libboost-program-options-dev   # Boost.DLL (header-only) and program_options
+  libmuparser-dev libeigen3-dev libvtk9-dev
+  libgtest-dev libgmock-dev
+  clang libclang-rt-14-dev                    # libFuzzer for the deck-parser fuzz test
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "== installing: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "error: these packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+echo "== configuring and building in build/ ($jobs jobs)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
+cmake --build build -j "$jobs"
