@@ -51,14 +51,22 @@ if(ADAPTSPH_BUILD_TESTS)
 endif()
 
 # --- install: executable, modules, framework library and headers, CMake package ---
+# <prefix>/bin/adaptsph                    RPATH $ORIGIN/../lib (tools/CMakeLists.txt)
+# <prefix>/lib/libadaptsph.so*             the framework (framework/CMakeLists.txt)
+# <prefix>/lib/adaptsph/modules/*.so       built-in module families (modules/CMakeLists.txt)
+# <prefix>/include/adaptsph/*.hpp          the framework headers
+# <prefix>/lib/cmake/AdaptSPH/             find_package(AdaptSPH): AdaptSPH::framework, adaptsph_add_module
+# <prefix>/share/adaptsph/decks/           the example decks
 include(CMakePackageConfigHelpers)
-install(EXPORT AdaptSPHTargets NAMESPACE AdaptSPH:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH)
+set(ADAPTSPH_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH)
+install(EXPORT AdaptSPHTargets NAMESPACE AdaptSPH:: DESTINATION ${ADAPTSPH_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/AdaptSPHConfig.cmake.in
   ${CMAKE_BINARY_DIR}/AdaptSPHConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH
-  PATH_VARS ADAPTSPH_MODULE_INSTALL_DIR)
+  INSTALL_DESTINATION ${ADAPTSPH_CMAKE_INSTALL_DIR}
+  PATH_VARS ADAPTSPH_MODULE_INSTALL_DIR CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/AdaptSPHConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/AdaptSPHConfig.cmake ${CMAKE_BINARY_DIR}/AdaptSPHConfigVersion.cmake
   cmake/AdaptSPHModule.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AdaptSPH)
+  DESTINATION ${ADAPTSPH_CMAKE_INSTALL_DIR})
+install(DIRECTORY decks/ DESTINATION ${CMAKE_INSTALL_DATADIR}/adaptsph/decks FILES_MATCHING PATTERN "*.deck")

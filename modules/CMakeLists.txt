@@ -3,7 +3,10 @@
 set(module_dir ${CMAKE_BINARY_DIR}/lib/adaptsph/modules)
 function(adaptsph_builtin_family target)
   adaptsph_add_module(${target} OUTPUT_DIRECTORY ${module_dir} ${ARGN})
-  install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/adaptsph/modules)
+  # Installed in <prefix>/lib/adaptsph/modules, two levels below libadaptsph.so.
+  # Libraries from outside the system directories (VTK, say) stay on the RPATH.
+  set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../.." INSTALL_RPATH_USE_LINK_PATH ON)
+  install(TARGETS ${target} LIBRARY DESTINATION ${ADAPTSPH_MODULE_INSTALL_DIR})
 endfunction()
 
 add_subdirectory(geometry)
