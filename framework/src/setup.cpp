@@ -154,7 +154,8 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
   std::string stem = fs::path(deck.main_file).stem().string();
   s.deck_directory = fs::path(deck.main_file).parent_path();
   if (!problem) {
-    diag.error(SourceLocation{}, "the deck has no [Problem] block")
+    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+               "the deck has no [Problem] block")
         .notes.push_back("add: [Problem] dimension = 2 end_time = 1 ms []");
   } else {
     Params p = validate(*problem, framework_schema("Problem"), ctx, diag);
@@ -242,6 +243,18 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
     pending.push_back({&b, entry, std::move(p)});
   }
   (void)missing;
+  // Every run needs particles and a way to move them.
+  for (const auto& [block, category] : {std::pair<const char*, const char*>{"Geometry", "geometry"},
+                                        std::pair<const char*, const char*>{"Integrator", "integrator"}}) {
+    bool present = std::any_of(blocks.begin(), blocks.end(), [&](const ModuleBlock& mb) { return mb.category == category; });
+    if (present) continue;
+    std::vector<std::string> names;
+    for (const auto& [n, file] : available)
+      if (n.first == category) names.push_back(n.second);
+    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+               std::string("the deck has no [") + block + "] block")
+        .notes.push_back(std::string(category) + " modules: " + (names.empty() ? "(none available)" : join(names)));
+  }
   if (diag.has_errors()) throw InputError(diag);
 
   // Build the modules; a constructor may still refuse a combination of values.
