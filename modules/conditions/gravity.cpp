@@ -2,6 +2,7 @@
 #include "conditions.hpp"
 
 #include <adaptsph/groups.hpp>
+#include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
 
 namespace adaptsph::conditions {
@@ -21,7 +22,7 @@ class Gravity : public Module {
     FieldArray& a = p.field("acceleration");
     const int dim = p.dimension();
     const std::size_t n = p.size();
-#pragma omp parallel for
+#pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
       for (int d = 0; d < dim; ++d) a.at(i)[d] += g_[d];

@@ -3,6 +3,7 @@
 //   (forces at the new positions)
 //   integration: v += a dt/2
 #include <adaptsph/plugin.hpp>
+#include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
 
 #include <limits>
@@ -31,13 +32,13 @@ class Leapfrog : public Module {
     const double half = 0.5 * sim.dt;
     const double dt = sim.dt;
     if (stage == Stage::predict) {
-#pragma omp parallel for
+#pragma omp parallel for if (n >= kMinParallelLoop)
       for (std::size_t k = 0; k < n; ++k) {
         v[k] += half * a[k];
         x[k] += dt * v[k];
       }
     } else {
-#pragma omp parallel for
+#pragma omp parallel for if (n >= kMinParallelLoop)
       for (std::size_t k = 0; k < n; ++k) v[k] += half * a[k];
     }
   }
