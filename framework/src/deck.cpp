@@ -70,8 +70,12 @@ class Parser {
     }
     auto size = fs::file_size(path, ec);
     if (ec || size > limits_.max_file_size) {
-      diag_.error(included_from, "deck file '" + path.string() + "' is larger than " +
-                                     std::to_string(limits_.max_file_size >> 20) + " MiB");
+      // Limits below 1 MiB printed as "0 MiB"; say bytes unless the limit is whole MiB.
+      std::size_t mib = limits_.max_file_size >> 20;
+      std::string limit = mib > 0 && (mib << 20) == limits_.max_file_size
+                              ? std::to_string(mib) + " MiB"
+                              : std::to_string(limits_.max_file_size) + " bytes";
+      diag_.error(included_from, "deck file '" + path.string() + "' is larger than " + limit);
       return;
     }
     std::ifstream in(path, std::ios::binary);
@@ -146,7 +150,9 @@ class Parser {
     if (p == end || t[p] == '#') return end + 1;
 
     if (t[p] == '[') return parse_block_header(f, t, start, p, end, line_no), end + 1;
-    if (t.compare(p, 8, "!include") == 0) return parse_include(f, t, start, p, end, line_no, dir), end + 1;
+    // "!include" must end there: "!included x" is an unknown directive, not an include of "d x".
+    if (t.compare(p, 8, "!include") == 0 && (p + 8 == end || is_space(t[p + 8]) || t[p + 8] == '#'))
+      return parse_include(f, t, start, p, end, line_no, dir), end + 1;
     if (t[p] == '!') {
       std::size_t q = p + 1;
       while (q < end && !is_space(t[q])) ++q;
@@ -180,10 +186,18 @@ class Parser {
     std::size_t close = t.find(']', p);
     if (close == std::string::npos || close >= end) {
       diag_.error(at(f, line_no, ls, p, end - p), "block header is missing its closing ']'");
+      // "[Name" still opens the block when the rest is a plain name, so its '[]' does not
+      // cascade into "'[]' closes no block" or a wrong block being closed.
+      std::size_t stop = t.find('#', p);
+      std::string inner = trim(t.substr(p + 1, std::min(stop, end) - p - 1));
+      if (inner.rfind("./", 0) == 0) inner = inner.substr(2);
+      if (!inner.empty() && is_name_start(inner[0]) && std::all_of(inner.begin(), inner.end(), is_name_char))
+        open_block(f, line_no, ls, t.find(inner, p), inner);
       return;
     }
     std::string inner = trim(t.substr(p + 1, close - p - 1));
-    if (!rest_is_blank(f, t, ls, close + 1, end, line_no)) return;
+    // Text after the header is reported, but the header still takes effect (no cascade).
+    rest_is_blank(f, t, ls, close + 1, end, line_no);
     if (inner.empty() || inner == "../") {
       if (stack_.size() <= 1) {
         diag_.error(at(f, line_no, ls, p, close - p + 1), "'[]' closes no block");
@@ -192,14 +206,24 @@ class Parser {
       stack_.pop_back();
       return;
     }
-    if (inner.rfind("./", 0) == 0) inner = inner.substr(2);
-    std::size_t name_col = t.find_first_not_of(" \t", p + 1) ;
-    SourceLocation loc = at(f, line_no, ls, name_col, inner.size());
+    std::size_t name_col = t.find_first_not_of(" \t", p + 1);
+    // Legacy "[./name]": point at the name, not at the "./".
+    if (inner.rfind("./", 0) == 0) {
+      inner = inner.substr(2);
+      name_col += 2;
+    }
     if (!is_name_start(inner[0]) || !std::all_of(inner.begin(), inner.end(), is_name_char)) {
+      SourceLocation loc = at(f, line_no, ls, name_col, inner.size());
       diag_.error(loc, "'" + inner + "' is not a valid block name")
           .notes.push_back("block names start with a letter or '_' and contain letters, digits, '_', '-', '.'");
       // Still open it, so the matching '[]' does not cascade into more errors.
     }
+    open_block(f, line_no, ls, name_col, inner);
+  }
+
+  void open_block(const std::shared_ptr<SourceFile>& f, int line_no, std::size_t ls, std::size_t name_col,
+                  const std::string& inner) {
+    SourceLocation loc = at(f, line_no, ls, name_col, inner.size());
     if (static_cast<int>(stack_.size()) > limits_.max_depth) {
       diag_.error(loc, "blocks nested deeper than " + std::to_string(limits_.max_depth));
       stopped_ = true;
@@ -308,8 +332,9 @@ class Parser {
   bool stopped_ = false;
 };
 
-void finish(Parser& p) {
-  if (p.diagnostics().error_count() >= DeckLimits{}.max_errors)
+// Uses the caller's limits: with DeckLimits{} here a custom max_errors never got its closing line.
+void finish(Parser& p, const DeckLimits& limits) {
+  if (p.diagnostics().error_count() >= limits.max_errors)
     p.diagnostics().error({}, "too many errors; stopped reading the deck");
   if (p.diagnostics().has_errors()) throw InputError(p.diagnostics());
 }
@@ -323,7 +348,7 @@ Deck parse_deck_file(const std::filesystem::path& path, const DeckLimits& limits
   p.start();
   auto cmdline = std::make_shared<SourceFile>(SourceFile{"adaptsph", ""});
   p.parse_file(path, SourceLocation{cmdline, 0, 0});
-  finish(p);
+  finish(p, limits);
   return deck;
 }
 
@@ -335,7 +360,7 @@ Deck parse_deck_text(const std::string& text, const std::string& name, const std
   Parser p(deck, limits);
   p.start();
   p.parse_text(text, name, base_dir);
-  finish(p);
+  finish(p, limits);
   return deck;
 }
 

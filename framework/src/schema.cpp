@@ -128,6 +128,25 @@ void Params::set(const std::string& n, Value v, SourceLocation w) {
 
 namespace {
 
+// Expands ${name} of text variables only. A vector function used to expand every reference as
+// text, so "${v0} * x" became "2 m/s * x", which does not parse; numeric references now stay
+// for each Expression to bind with its dimension, as in a scalar function.
+std::string expand_text_references(const std::string& raw, const DeckVariables& vars) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < raw.size()) {
+    std::size_t close = raw.compare(i, 2, "${") == 0 ? raw.find('}', i + 2) : std::string::npos;
+    if (close == std::string::npos) {
+      out += raw[i++];
+      continue;
+    }
+    const auto* v = vars.find(raw.substr(i + 2, close - i - 2));
+    out += v && !v->numeric ? v->text : raw.substr(i, close - i + 1);  // unknown: Expression reports it
+    i = close + 1;
+  }
+  return out;
+}
+
 std::string article(const std::string& noun) {
   return (std::string("aeiou").find(noun[0]) != std::string::npos ? "an " : "a ") + noun;
 }
@@ -228,7 +247,7 @@ struct Checker {
           return e;
         }
         case ParamType::vector_function: {
-          std::vector<std::string> parts = split_components(expand_references(raw, vars));
+          std::vector<std::string> parts = split_components(expand_text_references(raw, vars));
           int want = p.size > 0 ? p.size : ctx.dimension;
           if (static_cast<int>(parts.size()) != want) {
             diag.error(loc, prefix + "'" + p.name + "' needs " + std::to_string(want) +

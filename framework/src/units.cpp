@@ -93,6 +93,7 @@ class UnitParser {
       }
       Unit rhs;
       if (!power(rhs)) return false;
+      if (!exponents_fit(u.dimension, 1, divide ? rhs.dimension.pow(-1) : rhs.dimension)) return false;
       if (divide) {
         u.factor /= rhs.factor;
         u.dimension = u.dimension / rhs.dimension;
@@ -101,6 +102,22 @@ class UnitParser {
         u.dimension = u.dimension * rhs.dimension;
       }
     }
+  }
+
+  // "((m^999)^999)^999" overflowed int (undefined behaviour, found by the deck fuzzer): every
+  // exponent of the result, d * p + e, must stay within +-kMaxExponent.
+  static constexpr long long kMaxExponent = 1000;
+  bool exponents_fit(const Dimension& d, int p, const Dimension& e) {
+    const int dd[] = {d.length, d.mass, d.time, d.temperature};
+    const int ee[] = {e.length, e.mass, e.time, e.temperature};
+    for (int i = 0; i < 4; ++i) {
+      long long r = static_cast<long long>(dd[i]) * p + ee[i];
+      if (r > kMaxExponent || r < -kMaxExponent) {
+        error_ = "unit exponent beyond " + std::to_string(kMaxExponent);
+        return false;
+      }
+    }
+    return true;
   }
 
   // power := factor ('^' integer)?
@@ -117,6 +134,7 @@ class UnitParser {
         return false;
       }
       int p = std::stoi(digits);
+      if (!exponents_fit(u.dimension, p, Dimension{})) return false;
       u.factor = std::pow(u.factor, p);
       u.dimension = u.dimension.pow(p);
     }
@@ -135,9 +153,15 @@ class UnitParser {
       return true;
     }
     if (text_[pos_] == '(') {
+      // Each '(' recursed, so a long run of them could overflow the stack.
+      if (++depth_ > 32) {
+        error_ = "parentheses nested too deeply";
+        return false;
+      }
       ++pos_;
       skip_space();
       if (!product(u)) return false;
+      --depth_;
       skip_space();
       if (pos_ >= text_.size() || text_[pos_] != ')') {
         error_ = "missing ')'";
@@ -171,6 +195,7 @@ class UnitParser {
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::string error_;
 };
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <regex>
+#include <cstdio>
 
 namespace adaptsph {
 
@@ -20,8 +20,35 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
+// Deck keys may contain '-', '.' and ':', which muParser refuses in a variable name; binding such a
+// name failed and spoiled every later value of the deck. They are bound under an encoded name
+// ("mesh-size" -> "__mesh_2dsize"), so ${mesh-size} keeps its dimension in expressions.
+std::string expression_name(const std::string& name) {
+  bool plain = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+               std::all_of(name.begin(), name.end(),
+                           [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  if (plain) return name;
+  std::string out = "__";
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      out += c;
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "_%02x", static_cast<unsigned char>(c));
+      out += hex;
+    }
+  }
+  return out;
+}
+
+// Splitting a value into number and unit tries every blank, so the work grows with the square of
+// the length; a megabyte-long value made `adaptsph check` hang. No real value comes near this.
+constexpr std::size_t kMaxValueLength = 10000;
+
 // "${name}" -> name (numeric variables become expression variables), or the text of `vars`.
 std::string substitute(const std::string& text, const DeckVariables& vars, bool numeric_context) {
+  if (text.size() > kMaxValueLength)
+    throw ValueError("the value is longer than " + std::to_string(kMaxValueLength) + " characters");
   std::string out;
   std::size_t i = 0;
   while (i < text.size()) {
@@ -34,8 +61,10 @@ std::string substitute(const std::string& text, const DeckVariables& vars, bool 
         throw ValueError("'${" + name + "}' names no deck variable", static_cast<int>(i),
                          {vars.names().empty() ? "the deck defines no variables"
                                                : suggestion_note(name, vars.names(), "variables")});
-      out += numeric_context && v->numeric ? name : v->text;
+      out += numeric_context && v->numeric ? expression_name(name) : v->text;
       i = close + 1;
+      if (out.size() > kMaxValueLength)  // references may expand a short value
+        throw ValueError("the value is longer than " + std::to_string(kMaxValueLength) + " characters once its ${...} are expanded");
     } else {
       out += text[i++];
     }
@@ -60,7 +89,7 @@ struct Evaluator {
 
   void setup(const DeckVariables& vars, bool with_coordinates, const std::string& expr) {
     for (const auto& v : vars.all())
-      if (v.numeric) bind(v.name, v.quantity.value, v.quantity.dimension);
+      if (v.numeric) bind(expression_name(v.name), v.quantity.value, v.quantity.dimension);
     if (with_coordinates) {
       // Probe point for dimension inference; the values are arbitrary but generic.
       bind("x", 0.3117, dim::length);
@@ -128,18 +157,46 @@ struct Split {
   std::string unit_text;
 };
 
+// Length of the number [+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)? at the start of `s`, or 0.
+// Scanned by hand: std::regex recursed once per digit and overflowed the stack on long numbers
+// (a 25000-digit value crashed `adaptsph check`; found by the deck fuzzer).
+std::size_t number_length(const std::string& s) {
+  auto digit = [&](std::size_t i) { return i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])); };
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t int_start = i;
+  while (digit(i)) ++i;
+  bool int_digits = i > int_start;
+  if (i < s.size() && s[i] == '.') {
+    std::size_t frac_start = ++i;
+    while (digit(i)) ++i;
+    if (!int_digits && i == frac_start) return 0;  // "." or "+." alone
+  } else if (!int_digits) {
+    return 0;
+  }
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < s.size() && (s[j] == '+' || s[j] == '-')) ++j;
+    if (digit(j)) {
+      while (digit(j)) ++j;
+      i = j;
+    }
+  }
+  return i;
+}
+
 bool looks_numeric(const std::string& s) {
-  static const std::regex num(R"(^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$)");
-  return std::regex_match(s, num);
+  std::size_t n = number_length(s);
+  return n > 0 && n == s.size();
 }
 
 Split split_unit(const std::string& text) {
   std::string t = trim(text);
   // "10mm", "1.5e3Pa": a unit glued to a number.
-  static const std::regex glued(R"(^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)([A-Za-z\xC2\xCE\xB0].*)$)");
-  std::smatch m;
-  if (std::regex_match(t, m, glued)) {
-    if (auto u = parse_unit(m[2].str())) return {m[1].str(), u, m[2].str()};
+  if (std::size_t n = number_length(t); n > 0 && n < t.size()) {
+    unsigned char c = static_cast<unsigned char>(t[n]);
+    if (std::isalpha(c) || c == 0xC2 || c == 0xCE || c == 0xB0)
+      if (auto u = parse_unit(t.substr(n))) return {t.substr(0, n), u, t.substr(n)};
   }
   // Leftmost whitespace split whose right side is a unit and whose left side is not empty.
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -206,6 +263,17 @@ DeckVariables DeckVariables::from_deck(const DeckBlock& root, Diagnostics& diag)
     } catch (const ValueError& err) {
       auto& d = diag.error(e.value_location, "[variables] '" + e.key + "': " + err.what());
       d.notes = err.notes;
+      // A reference to a variable set further down used to get "the deck defines no variables"
+      // or a far-fetched guess; say where it is set instead.
+      std::size_t open = err.column >= 0 ? static_cast<std::size_t>(err.column) : std::string::npos;
+      std::size_t close = open == std::string::npos ? open : e.value.find('}', open);
+      if (close != std::string::npos && e.value.compare(open, 2, "${") == 0) {
+        std::string name = e.value.substr(open + 2, close - open - 2);
+        for (const auto& later : root.entries)
+          if (later.key == name && &later != &e)
+            d.notes = {"'" + name + "' is set later, at " + later.key_location.str() +
+                       "; a variable can use only the variables above it"};
+      }
       continue;
     }
     // A variable is numeric when it evaluates; otherwise it is text (a name, a file).
