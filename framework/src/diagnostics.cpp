@@ -139,6 +139,11 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
   return best_d <= limit ? best : std::string{};
 }
 
+std::string with_article(const std::string& noun) {
+  if (noun.empty()) return noun;
+  return (std::string("aeiou").find(noun[0]) != std::string::npos ? "an " : "a ") + noun;
+}
+
 std::string join(const std::vector<std::string>& items, const std::string& sep) {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];

@@ -147,9 +147,6 @@ std::string expand_text_references(const std::string& raw, const DeckVariables& 
   return out;
 }
 
-std::string article(const std::string& noun) {
-  return (std::string("aeiou").find(noun[0]) != std::string::npos ? "an " : "a ") + noun;
-}
 
 struct Checker {
   const Schema& schema;
@@ -174,9 +171,9 @@ struct Checker {
   bool dimension_ok(const ParamSpec& p, const Quantity& q, const std::string& text, const SourceLocation& loc) {
     if (!q.dimension_known || q.dimension == p.dimension) return true;
     if (q.dimension.dimensionless()) return true;
-    std::string want = p.dimension.dimensionless() ? "a plain number" : article(p.dimension.name());
+    std::string want = p.dimension.dimensionless() ? "a plain number" : with_article(p.dimension.name());
     diag.error(loc, prefix + "'" + p.name + "' expects " + want + ", got '" + text + "' (" +
-                        article(q.dimension.name()) + ")")
+                        with_article(q.dimension.name()) + ")")
         .notes.push_back(p.dimension.dimensionless() ? "remove the unit"
                                                      : "give it in " + p.dimension.si_unit() + " or a unit of " +
                                                            p.dimension.name());
@@ -204,7 +201,7 @@ struct Checker {
           Quantity q = evaluate_scalar(raw, vars);
           if (q.dimension_known && !q.dimension.dimensionless()) {
             diag.error(loc, prefix + "'" + p.name + "' expects an integer, got '" + raw + "' (" +
-                                article(q.dimension.name()) + ")");
+                                with_article(q.dimension.name()) + ")");
             return std::nullopt;
           }
           if (std::fabs(q.value) > 9.0e15 || q.value != std::floor(q.value)) {
@@ -281,6 +278,7 @@ Params validate(const DeckBlock& block, const Schema& schema, const ValidationCo
   Params params;
   params.block_path = block.path;
   params.module = schema.full_name();
+  std::vector<std::string> misspelt;
 
   for (const auto& e : block.entries) {
     if (std::find(ignored_keys.begin(), ignored_keys.end(), e.key) != ignored_keys.end()) continue;
@@ -289,12 +287,16 @@ Params validate(const DeckBlock& block, const Schema& schema, const ValidationCo
       std::string what = schema.category == "framework" ? "[" + schema.name + "]" : schema.full_name();
       diag.error(e.key_location, check.prefix + "'" + e.key + "' is not a parameter of " + what)
           .notes.push_back(suggestion_note(e.key, schema.param_names()));
+      // A misspelt required key is one mistake: its "missing required" twin would only repeat it.
+      std::string meant = nearest(e.key, schema.param_names());
+      if (!meant.empty()) misspelt.push_back(meant);
       continue;
     }
     if (auto v = check.read(*p, e.value, e.value_location)) params.set(p->name, std::move(*v), e.value_location);
   }
   for (const auto& p : schema.params) {
     if (block.find(p.name)) continue;
+    if (p.required && std::find(misspelt.begin(), misspelt.end(), p.name) != misspelt.end()) continue;
     if (p.required) {
       diag.error(block.location, check.prefix + "missing required parameter '" + p.name + "' (" + p.type_text() + ")")
           .notes.push_back(p.name + ": " + p.doc);

@@ -235,8 +235,8 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
       // A module of that name in another category is a likely slip.
       for (const auto& [n, file] : available)
         if (n.second == type && n.first != mb.category)
-          d.notes.push_back("'" + type + "' is a " + n.first + " module (in " + fs::path(file).filename().string() +
-                            "); it belongs in a " + n.first + " block");
+          d.notes.push_back("'" + type + "' is " + with_article(n.first) + " module (in " + fs::path(file).filename().string() +
+                            "); it belongs in " + with_article(n.first) + " block");
       continue;
     }
     Params p = validate(b, entry->schema, ctx, diag, {"type"});

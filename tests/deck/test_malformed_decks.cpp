@@ -280,7 +280,7 @@ TEST(DeckMalformedCorpus, ThreeMistakesInOneRun) {
   std::ofstream(p) << "L = 10 mm\n"                      // 1
                       "[Problem]\n"                      // 2
                       "  dimension = 2\n"                // 3
-                      "  end_tme = 1 ms\n"               // 4: misspelled (and so end_time missing: at 2:2)
+                      "  end_tme = 1 ms\n"               // 4: misspelled (one error, not also "end_time missing")
                       "[]\n"                             // 5
                       "[Geometry]\n"                     // 6
                       "  [block]\n"                      // 7
@@ -302,7 +302,6 @@ TEST(DeckMalformedCorpus, ThreeMistakesInOneRun) {
   const std::string f = p.string();
   expect_rejected(run_check(p, {}, s.path()),
                   {{f + ":4:3", "[Problem] 'end_tme' is not a parameter of [Problem]"},
-                   {f + ":2:2", "[Problem] missing required parameter 'end_time'"},
                    {f + ":12:15", "[Geometry/block] 'density' expects a density, got '8960 m' (a length)"},
                    {f + ":17:12", "[Outputs/files] there is no output module 'vtkk'"}},
                   {"did you mean 'end_time'?", "did you mean 'vtk'?"});

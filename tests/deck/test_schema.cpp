@@ -267,7 +267,7 @@ TEST(DeckSchema, ExpressionErrorsInValues) {
 
 TEST(DeckSchema, AllMistakesOfABlockInOnePass) {
   Result r = check(block(
-      "  densty = 7700 kg/m^3\n"        // 2: unknown key (so density is also missing: reported at 1)
+      "  densty = 7700 kg/m^3\n"        // 2: unknown key (and not also "density missing")
       "  youngs_modulus = 200 m\n"      // 3: wrong dimension
       "  poisson_ratio = 0.7\n"         // 4: out of range
       "  layers = 1.5\n"                // 5: not an integer
@@ -281,10 +281,11 @@ TEST(DeckSchema, AllMistakesOfABlockInOnePass) {
   for (const auto& d : r.diag.all()) where.push_back(d.location.str());
   EXPECT_EQ(where, (std::vector<std::string>{"s.deck:2:3", "s.deck:3:20", "s.deck:4:19", "s.deck:5:12",
                                              "s.deck:6:13", "s.deck:7:11", "s.deck:8:13", "s.deck:9:11",
-                                             "s.deck:10:18", "s.deck:11:15", "s.deck:1:2"}))
+                                             "s.deck:10:18", "s.deck:11:15"}))
       << r.diag.format();
-  EXPECT_EQ(r.diag.error_count(), 11);
-  EXPECT_NE(r.diag.all().back().message.find("missing required parameter 'density'"), std::string::npos);
+  EXPECT_EQ(r.diag.error_count(), 10);
+  for (const auto& d : r.diag.all())
+    EXPECT_EQ(d.message.find("missing required parameter 'density'"), std::string::npos) << d.message;
   // Valid values next to the broken ones are still read.
   Result partly = check(block("  density = 1\n  layers = 1.5\n  model = tait\n  plastic = on\n"));
   EXPECT_EQ(partly.diag.error_count(), 1);
@@ -307,10 +308,9 @@ TEST(DeckSchema, FrameworkSchemasNameTheirBlock) {
   Deck deck = parse_deck_text("[Problem]\n  dimensoin = 2\n[]\n", "p.deck");
   Diagnostics diag;
   validate(*deck.root.child("Problem"), s, {}, diag);
-  ASSERT_EQ(diag.error_count(), 2) << diag.format();
+  ASSERT_EQ(diag.error_count(), 1) << diag.format();
   EXPECT_EQ(diag.all()[0].message, "[Problem] 'dimensoin' is not a parameter of [Problem]");
   EXPECT_EQ(diag.all()[0].notes, std::vector<std::string>{"did you mean 'dimension'? valid: dimension"});
-  EXPECT_EQ(diag.all()[1].message, "[Problem] missing required parameter 'dimension' (integer)");
 }
 
 }  // namespace

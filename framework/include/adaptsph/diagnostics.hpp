@@ -72,6 +72,8 @@ ADAPTSPH_API std::string nearest(const std::string& word, const std::vector<std:
 ADAPTSPH_API std::string suggestion_note(const std::string& word,
                                          const std::vector<std::string>& candidates,
                                          const std::string& valid_label = "valid");
+/// "a length", "an output".
+ADAPTSPH_API std::string with_article(const std::string& noun);
 ADAPTSPH_API std::string join(const std::vector<std::string>& items, const std::string& sep = ", ");
 
 }  // namespace adaptsph
