@@ -24,14 +24,9 @@ namespace {
 
 using namespace adaptsph;
 
-// "!include" resolves relative names against an empty directory, so it finds nothing and the
-// fuzzer never writes or depends on files of its own.
+// "!include" resolves relative names against a directory that does not exist, so every
+// relative include (even "../x") finds nothing; the fuzzer creates and leaves behind no files.
 std::filesystem::path g_base_dir;
-
-void remove_base_dir() {
-  std::error_code ec;
-  if (!g_base_dir.empty()) std::filesystem::remove(g_base_dir, ec);
-}
 
 // Keeps the optimiser from discarding results, without printing anything.
 volatile std::size_t g_sink = 0;
@@ -138,13 +133,13 @@ std::string override_line(const std::string& text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  std::string tmpl = (std::filesystem::temp_directory_path() / "adaptsph-fuzz-XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) {
-    std::perror("fuzz_deck: mkdtemp");
+  g_base_dir = std::filesystem::temp_directory_path() /
+               ("adaptsph-fuzz-absent-" + std::to_string(getpid())) / "includes";
+  std::error_code ec;
+  if (std::filesystem::exists(g_base_dir.parent_path(), ec)) {
+    std::fprintf(stderr, "fuzz_deck: %s exists; remove it\n", g_base_dir.parent_path().c_str());
     std::abort();
   }
-  g_base_dir = tmpl;
-  std::atexit(remove_base_dir);
   return 0;
 }
 
