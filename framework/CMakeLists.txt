@@ -4,6 +4,7 @@ add_library(framework SHARED
   src/groups.cpp
   src/module.cpp
   src/module_loader.cpp
+  src/neighbours.cpp
   src/particles.cpp
   src/reference.cpp
   src/registry.cpp

@@ -6,3 +6,5 @@ target_compile_definitions(adaptsph PRIVATE ADAPTSPH_VERSION="${PROJECT_VERSION}
 file(RELATIVE_PATH bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(adaptsph PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}" INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS adaptsph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_subdirectory(benchmarks)  # micro-benchmarks (Google Benchmark), not run by ctest

@@ -1,0 +1,83 @@
+#pragma once
+// Neighbour search for particles with variable smoothing length: a cell-linked list, built in
+// parallel, kept as a Verlet list with a skin so it is rebuilt only when particles have moved
+// far enough (or the particle set or smoothing lengths changed).
+//
+// Build. With H = max_i h_i, the skin length is s = skin * support * H and the cells are cubes of
+// side R = support * H + s (so a particle's candidates lie in the 3^d cells around its own).
+// Particles are binned by sorting on their integer cell coordinates: a counting sort over a dense
+// grid when the occupied bounding box holds at most about 2n cells, otherwise a sort of the
+// occupied cells only (with binary search to find a neighbouring cell), so memory stays O(n)
+// whatever the extent of the box (a particle flying off to 1e6 m, or 1e300 m, costs nothing).
+// The pair (i, j) is listed, in both directions, when
+//     |x_i - x_j|^2 < (support * max(h_i, h_j) + s)^2          (positions and h at the build),
+// which holds for every true pair |x_i - x_j| < support * max(h_i, h_j) and only for pairs closer
+// than R. The query runs in two OpenMP passes (count, then fill), each particle's neighbours are
+// sorted by index, so the list does not depend on the number of threads.
+//
+// Rebuild criterion (update). The list is rebuilt when
+//   - it was never built, or the particle set changed: a different count or different ids
+//     (append, remove, reordering), or the dimension changed; or
+//   - max_i ( |x_i - x_i,build| + support * max(0, h_i - h_i,build) ) > s / 2
+//     (or that quantity is not a number: a non-finite position or h).
+// Otherwise the list is kept: then for any pair, |x_i - x_j|_build <= |x_i - x_j| + d_i + d_j and
+// support * max(h_i, h_j) <= support * max(h_i, h_j)_build + support * max(dh_i, dh_j), so a pair
+// that is a true neighbour now was within support * max(h_i, h_j)_build + s at the build and is
+// listed. The list then still holds every true pair, plus some farther ones; pair loops must
+// test the distance themselves (they do anyway, W vanishes beyond the support).
+//
+// Errors: a non-finite position, or a non-finite or negative h, throws std::runtime_error naming
+// the particle id; settings with support <= 0 or skin < 0 throw std::invalid_argument; more than
+// 2^32 - 1 particles throw std::length_error.
+#include <adaptsph/particles.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace adaptsph {
+
+class ADAPTSPH_API NeighbourList {
+ public:
+  struct Settings {
+    double support = 2.0;  ///< kernel support in units of h
+    double skin = 0.1;     ///< extra search radius, as a fraction of the largest support radius
+  };
+
+  NeighbourList() = default;
+  explicit NeighbourList(Settings s) : settings_(s) {}
+
+  /// Rebuilds if needed; returns true if it rebuilt. After it, every pair (i, j), i != j, with
+  /// |x_i - x_j| < support * max(h_i, h_j) is listed, in both directions (the list may hold
+  /// more pairs, up to the skin).
+  bool update(const Particles& particles);
+  /// Rebuilds unconditionally.
+  void build(const Particles& particles);
+
+  /// Candidate neighbours of particle i, sorted by index.
+  std::span<const std::uint32_t> of(std::size_t i) const {
+    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+  }
+  std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t pair_count() const { return indices_.size(); }
+  std::uint64_t builds() const { return builds_; }
+  const Settings& settings() const { return settings_; }
+  /// Cell size and bound on listed distances at the last build: support * h_max + skin_length().
+  double search_radius() const { return built_radius_; }
+  /// The skin at the last build, skin * support * h_max (m); update() rebuilds past half of it.
+  double skin_length() const { return skin_length_; }
+
+ private:
+  Settings settings_;
+  std::vector<std::size_t> offsets_;    ///< CSR: neighbours of i are indices_[offsets_[i] .. offsets_[i+1])
+  std::vector<std::uint32_t> indices_;
+  // State at the last build, to decide when the next is due.
+  std::vector<double> built_position_, built_h_;
+  std::vector<std::int64_t> built_ids_;
+  int built_dimension_ = 0;
+  double built_radius_ = 0.0;  ///< search radius used, support * h_max + skin
+  double skin_length_ = 0.0;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace adaptsph

@@ -1,0 +1,366 @@
+#include <adaptsph/neighbours.hpp>
+#include <adaptsph/parallel.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace adaptsph {
+
+namespace {
+
+/// Cell coordinates are clamped here (2^62), so that |x - x_min| / R of any size, even infinite,
+/// converts safely. Clamping is monotone and shrinks differences, so two particles closer than R
+/// (cell coordinates differing by at most 1 per axis) still do after it: it can only merge far
+/// cells, which adds candidates that the distance test then rejects.
+constexpr std::int64_t kMaxCell = std::int64_t(1) << 62;
+
+/// The particles in cell order (cells sorted lexicographically by (z, y, x)), index-ordered
+/// within a cell; positions and h copied in that order for locality.
+template <int D>
+struct Binned {
+  std::vector<std::uint32_t> index;  ///< original index of the k-th particle
+  std::array<std::vector<double>, D> position;  ///< one array per axis (vectorises the count pass)
+  std::vector<double> h;
+  std::vector<std::int64_t> cell;    ///< D cell coordinates per particle, each in [0, extent)
+};
+
+/// A contiguous run of binned particles: the cells x_lo .. x_hi of one row (fixed y, z).
+struct Run {
+  std::uint32_t begin = 0, end = 0;
+};
+
+/// Dense grid: every cell of the bounding box, cell_start[c] .. cell_start[c + 1] its particles.
+/// Only used when the box holds few cells (at most about 2n), so its memory is O(n).
+struct DenseGrid {
+  std::array<std::int64_t, 3> extent{1, 1, 1};
+  std::vector<std::uint32_t> cell_start;
+  std::int64_t linear(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return x + extent[0] * (y + extent[1] * z);
+  }
+  Run row(std::int64_t x_lo, std::int64_t x_hi, std::int64_t y, std::int64_t z) const {
+    return {cell_start[linear(x_lo, y, z)], cell_start[linear(x_hi, y, z) + 1]};
+  }
+};
+
+/// Key of a cell, ordered as (z, y, x): the linear index when the box's cell count fits in 64 bits.
+struct PackedKey {
+  using type = std::uint64_t;
+  std::uint64_t ex = 1, ey = 1;
+  type operator()(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return static_cast<std::uint64_t>(x) + ex * (static_cast<std::uint64_t>(y) + ey * static_cast<std::uint64_t>(z));
+  }
+};
+
+/// The same order for boxes of any size.
+struct TupleKey {
+  using type = std::array<std::int64_t, 3>;
+  type operator()(std::int64_t x, std::int64_t y, std::int64_t z) const { return {z, y, x}; }
+};
+
+/// Sparse grid: the occupied cells only, sorted, found by binary search.
+template <class Key>
+struct SparseGrid {
+  Key key;
+  std::vector<typename Key::type> cells;  ///< occupied cells, ascending
+  std::vector<std::uint32_t> cell_start;  ///< cells.size() + 1 entries
+  Run row(std::int64_t x_lo, std::int64_t x_hi, std::int64_t y, std::int64_t z) const {
+    auto lo = std::lower_bound(cells.begin(), cells.end(), key(x_lo, y, z));
+    auto hi = std::upper_bound(lo, cells.end(), key(x_hi, y, z));
+    return {cell_start[lo - cells.begin()], cell_start[hi - cells.begin()]};
+  }
+};
+
+/// The runs of binned particles in the 3^D cells around a cell (at most 3^(D-1) rows).
+template <int D>
+struct Stencil {
+  std::array<std::int64_t, D> cell{};
+  std::array<Run, D == 2 ? 3 : 9> runs{};
+  int count = -1;  ///< -1: not computed yet
+
+  template <class Grid>
+  void compute(const Grid& grid, const std::int64_t* c, const std::array<std::int64_t, 3>& extent) {
+    for (int a = 0; a < D; ++a) cell[a] = c[a];
+    count = 0;
+    std::int64_t x_lo = std::max<std::int64_t>(c[0] - 1, 0), x_hi = std::min(c[0] + 1, extent[0] - 1);
+    std::int64_t z0 = D == 3 ? c[2] : 0;
+    for (std::int64_t z = z0 - (D == 3); z <= z0 + (D == 3); ++z) {
+      if (z < 0 || z >= extent[2]) continue;
+      for (std::int64_t y = c[1] - 1; y <= c[1] + 1; ++y) {
+        if (y < 0 || y >= extent[1]) continue;
+        Run r = grid.row(x_lo, x_hi, y, z);
+        if (r.begin < r.end) runs[count++] = r;
+      }
+    }
+  }
+  bool holds(const std::int64_t* c) const {
+    if (count < 0) return false;
+    for (int a = 0; a < D; ++a)
+      if (cell[a] != c[a]) return false;
+    return true;
+  }
+};
+
+/// Whether binned particles k and m are listed: |x_k - x_m|^2 < (support * max(h_k, h_m) + skin)^2.
+template <int D>
+inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m, double support, double skin) {
+  double r2 = 0.0;
+  for (int a = 0; a < D; ++a) {
+    double d = b.position[a][k] - b.position[a][m];
+    r2 += d * d;
+  }
+  double reach = support * std::max(b.h[k], b.h[m]) + skin;
+  return r2 < reach * reach;
+}
+
+/// The number of candidates of binned particle k (branch-free, so that it vectorises).
+template <int D>
+inline std::size_t count_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, double support,
+                                    double skin) {
+  std::size_t count = 0;
+  for (int r = 0; r < stencil.count; ++r) {
+    const Run run = stencil.runs[r];
+    for (std::uint32_t m = run.begin; m < run.end; ++m) count += close<D>(b, k, m, support, skin);
+  }
+  return count - close<D>(b, k, k, support, skin);  // k itself was counted if its reach is not 0
+}
+
+/// Calls emit(original index of j) for each candidate j of binned particle k, in cell order.
+template <int D, class Emit>
+inline void candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, double support,
+                       double skin, Emit&& emit) {
+  for (int r = 0; r < stencil.count; ++r) {
+    const Run run = stencil.runs[r];
+    for (std::uint32_t m = run.begin; m < run.end; ++m)
+      if (m != k && close<D>(b, k, m, support, skin)) emit(b.index[m]);
+  }
+}
+
+/// The two passes: count the candidates of every particle, then fill the CSR arrays.
+template <int D, class Grid>
+void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent, double support,
+           double skin, std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+  const std::size_t n = b.index.size();
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+  offsets.assign(n + 1, 0);
+  // Each thread walks a contiguous range of binned particles, so consecutive particles mostly
+  // share a cell and the stencil (a few lookups) is reused.
+#pragma omp parallel if (n >= kMinParallelLoop)
+  {
+    Stencil<D> stencil;
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < ni; ++k) {
+      const std::int64_t* c = b.cell.data() + static_cast<std::size_t>(k) * D;
+      if (!stencil.holds(c)) stencil.compute(grid, c, extent);
+      offsets[b.index[k] + 1] = count_candidates<D>(b, stencil, static_cast<std::uint32_t>(k), support, skin);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  indices.resize(offsets[n]);
+#pragma omp parallel if (n >= kMinParallelLoop)
+  {
+    Stencil<D> stencil;
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < ni; ++k) {
+      const std::int64_t* c = b.cell.data() + static_cast<std::size_t>(k) * D;
+      if (!stencil.holds(c)) stencil.compute(grid, c, extent);
+      std::uint32_t* out = indices.data() + offsets[b.index[k]];
+      std::uint32_t* begin = out;
+      candidates<D>(b, stencil, static_cast<std::uint32_t>(k), support, skin, [&](std::uint32_t j) { *out++ = j; });
+      std::sort(begin, out);
+    }
+  }
+}
+
+std::string describe(std::int64_t id) { return "particle id " + std::to_string(id); }
+
+/// Copies the particles in cell order given the permutation `order`.
+template <int D>
+void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double* x, const double* h,
+            const std::vector<std::int64_t>& cell) {
+  const std::size_t n = order.size();
+  b.index = order;
+  for (auto& axis : b.position) axis.resize(n);
+  b.h.resize(n);
+  b.cell.resize(n * D);
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+  for (std::int64_t k = 0; k < ni; ++k) {
+    std::size_t i = order[k];
+    for (int a = 0; a < D; ++a) {
+      b.position[a][k] = x[i * D + a];
+      b.cell[k * D + a] = cell[i * D + a];
+    }
+    b.h[k] = h[i];
+  }
+}
+
+template <int D, class Key>
+void build_sparse(const Key& key, const double* x, const double* h, const std::vector<std::int64_t>& cell,
+                  const std::array<std::int64_t, 3>& extent, double support, double skin,
+                  std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+  const std::size_t n = cell.size() / D;
+  std::vector<std::pair<typename Key::type, std::uint32_t>> sorted(n);
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    const std::int64_t* c = cell.data() + i * D;
+    sorted[i] = {key(c[0], c[1], D == 3 ? c[2] : 0), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(sorted.begin(), sorted.end());  // by cell, then index: deterministic
+  SparseGrid<Key> grid;
+  grid.key = key;
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    order[k] = sorted[k].second;
+    if (k == 0 || sorted[k].first != sorted[k - 1].first) {
+      grid.cells.push_back(sorted[k].first);
+      grid.cell_start.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  grid.cell_start.push_back(static_cast<std::uint32_t>(n));
+  sorted = {};
+  Binned<D> b;
+  gather<D>(b, order, x, h, cell);
+  query<D>(grid, b, extent, support, skin, offsets, indices);
+}
+
+template <int D>
+void build_list(const double* x, const double* h, std::size_t n, double support, double skin, double radius,
+                std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+  std::array<double, D> lo;
+  lo.fill(std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) lo[a] = std::min(lo[a], x[i * D + a]);
+  // Integer cell coordinates, relative to the lowest corner.
+  std::vector<std::int64_t> cell(n * D);
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+  for (std::int64_t i = 0; i < ni; ++i)
+    for (int a = 0; a < D; ++a) {
+      double q = std::floor((x[i * D + a] - lo[a]) / radius);  // >= 0, possibly +inf
+      cell[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
+    }
+  std::array<std::int64_t, 3> extent{1, 1, 1};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) extent[a] = std::max(extent[a], cell[i * D + a] + 1);
+
+  // Cells in the bounding box, saturating at 2^64.
+  const std::uint64_t umax = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t box_cells = 1;
+  for (int a = 0; a < D; ++a) {
+    std::uint64_t e = static_cast<std::uint64_t>(extent[a]);
+    box_cells = box_cells > umax / e ? umax : box_cells * e;
+  }
+
+  if (box_cells <= 2 * static_cast<std::uint64_t>(n) + 64) {
+    // Counting sort into a dense grid (stable: index order within a cell).
+    DenseGrid grid;
+    grid.extent = extent;
+    grid.cell_start.assign(box_cells + 1, 0);
+    std::vector<std::size_t> linear(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t* c = cell.data() + i * D;
+      linear[i] = static_cast<std::size_t>(grid.linear(c[0], c[1], D == 3 ? c[2] : 0));
+      ++grid.cell_start[linear[i] + 1];
+    }
+    for (std::size_t c = 0; c < box_cells; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
+    std::vector<std::uint32_t> order(n), fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
+    fill = {};
+    linear = {};
+    Binned<D> b;
+    gather<D>(b, order, x, h, cell);
+    query<D>(grid, b, extent, support, skin, offsets, indices);
+  } else if (box_cells < umax) {
+    PackedKey key;
+    key.ex = static_cast<std::uint64_t>(extent[0]);
+    key.ey = static_cast<std::uint64_t>(extent[1]);
+    build_sparse<D>(key, x, h, cell, extent, support, skin, offsets, indices);
+  } else {
+    build_sparse<D>(TupleKey{}, x, h, cell, extent, support, skin, offsets, indices);
+  }
+}
+
+}  // namespace
+
+void NeighbourList::build(const Particles& particles) {
+  const double support = settings_.support, skin = settings_.skin;
+  if (!(support > 0.0) || !std::isfinite(support))
+    throw std::invalid_argument("neighbour search: the kernel support must be positive, not " + std::to_string(support));
+  if (!(skin >= 0.0) || !std::isfinite(skin))
+    throw std::invalid_argument("neighbour search: the skin must be zero or positive, not " + std::to_string(skin));
+  const std::size_t n = particles.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("neighbour search: at most 2^32 - 2 particles, not " + std::to_string(n));
+  const int d = particles.dimension();
+  const std::vector<double>& x = particles.field("position").data;
+  const std::vector<double>& h = particles.field("h").data;
+
+  double h_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < d; ++a)
+      if (!std::isfinite(x[i * d + a]))
+        throw std::runtime_error("neighbour search: " + describe(particles.id[i]) + " has a non-finite position");
+    if (!std::isfinite(h[i]) || h[i] < 0.0)
+      throw std::runtime_error("neighbour search: " + describe(particles.id[i]) + " has smoothing length " +
+                               std::to_string(h[i]) + " (it must be finite and not negative)");
+    h_max = std::max(h_max, h[i]);
+  }
+
+  skin_length_ = skin * support * h_max;
+  built_radius_ = support * h_max + skin_length_;
+  if (!std::isfinite(built_radius_))
+    throw std::runtime_error("neighbour search: the search radius overflows (h_max = " + std::to_string(h_max) + ")");
+  if (n == 0 || built_radius_ == 0.0) {
+    // No particle, or none with a support (h = 0 everywhere): no pair is closer than 0.
+    offsets_.assign(n + 1, 0);
+    indices_.clear();
+  } else if (d == 2) {
+    build_list<2>(x.data(), h.data(), n, support, skin_length_, built_radius_, offsets_, indices_);
+  } else {
+    build_list<3>(x.data(), h.data(), n, support, skin_length_, built_radius_, offsets_, indices_);
+  }
+
+  built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));
+  built_h_.assign(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(n));
+  built_ids_ = particles.id;
+  built_dimension_ = d;
+  ++builds_;
+}
+
+bool NeighbourList::update(const Particles& particles) {
+  const std::size_t n = particles.size();
+  const int d = particles.dimension();
+  if (builds_ == 0 || d != built_dimension_ || n != built_ids_.size() || particles.id != built_ids_) {
+    build(particles);
+    return true;
+  }
+  const double* x = particles.field("position").data.data();
+  const double* h = particles.field("h").data.data();
+  const double support = settings_.support, half_skin = 0.5 * skin_length_;
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+  int exceeded = 0;
+  // Any particle past half the skin (or not a number: then build() reports it).
+#pragma omp parallel for if (n >= kMinParallelLoop) reduction(| : exceeded)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    double r2 = 0.0;
+    for (int a = 0; a < d; ++a) {
+      double dx = x[i * d + a] - built_position_[i * d + a];
+      r2 += dx * dx;
+    }
+    double grow = h[i] - built_h_[i];  // a shrinking h never invalidates the list; NaN stays NaN
+    if (grow < 0.0) grow = 0.0;
+    double drift = std::sqrt(r2) + support * grow;
+    if (!(drift <= half_skin)) exceeded |= 1;
+  }
+  if (!exceeded) return false;
+  build(particles);
+  return true;
+}
+
+}  // namespace adaptsph
