@@ -2,6 +2,7 @@ add_library(framework SHARED
   src/deck.cpp
   src/diagnostics.cpp
   src/groups.cpp
+  src/kernel.cpp
   src/module.cpp
   src/module_loader.cpp
   src/neighbours.cpp

@@ -19,6 +19,7 @@ endfunction()
 
 add_subdirectory(deck)       # deck language, units, expressions, schemas, malformed decks
 add_subdirectory(framework)  # registry, module loader, scheduler, command line, docs
+add_subdirectory(kernels)    # SPH kernels: normalisation, gradients, support, table accuracy
 add_subdirectory(neighbours) # neighbour search against brute force, update() criterion
 add_subdirectory(sdk)        # install + out-of-tree plugin
 add_subdirectory(fuzz)       # libFuzzer target for the deck parser

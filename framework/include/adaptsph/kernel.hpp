@@ -1,0 +1,54 @@
+#pragma once
+// SPH kernels. A kernel module describes the shape; the pair loops use a Kernel, a table built
+// from that shape once, so no virtual call is made per particle pair.
+#include <adaptsph/module.hpp>
+
+#include <vector>
+
+namespace adaptsph {
+
+/// The interface of modules in the `kernel` category:
+///   W(r, h) = normalisation(d) / h^d * shape(r / h), zero for r / h >= support().
+class ADAPTSPH_API KernelModule : public Module {
+ public:
+  virtual double support() const = 0;                     ///< radius of the support, in units of h
+  virtual double shape(double q) const = 0;               ///< w(q)
+  virtual double shape_derivative(double q) const = 0;    ///< dw/dq
+  virtual double normalisation(int dimension) const = 0;  ///< sigma_d, so that the integral of W is 1
+};
+
+/// A tabulated kernel for the pair loops.
+class ADAPTSPH_API Kernel {
+ public:
+  Kernel(const KernelModule& shape, int dimension, int samples = 8192);
+
+  double support() const { return support_; }
+  int dimension() const { return dimension_; }
+
+  /// W(r, h).
+  double value(double r, double h) const {
+    double q = r / h;
+    return q >= support_ ? 0.0 : sigma_ / power(h) * lookup(w_, q);
+  }
+  /// (dW/dr) / r, so that grad_i W(x_i - x_j, h) = gradient_over_r(r, h) * (x_i - x_j).
+  double gradient_over_r(double r, double h) const {
+    double q = r / h;
+    return q >= support_ ? 0.0 : sigma_ / (power(h) * h * h) * lookup(g_, q);
+  }
+
+ private:
+  double power(double h) const { return dimension_ == 2 ? h * h : h * h * h; }
+  double lookup(const std::vector<double>& t, double q) const {
+    double s = q * inverse_step_;
+    auto k = static_cast<std::size_t>(s);
+    double f = s - static_cast<double>(k);
+    return t[k] + f * (t[k + 1] - t[k]);
+  }
+
+  int dimension_;
+  double support_, sigma_, inverse_step_;
+  std::vector<double> w_;  ///< w(q) at q_k = k * step
+  std::vector<double> g_;  ///< w'(q) / q at q_k (finite at 0 for smooth kernels)
+};
+
+}  // namespace adaptsph
