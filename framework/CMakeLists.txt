@@ -12,6 +12,7 @@ add_library(framework SHARED
   src/scheduler.cpp
   src/schema.cpp
   src/setup.cpp
+  src/sph_scheme.cpp
   src/units.cpp
   src/values.cpp)
 add_library(AdaptSPH::framework ALIAS framework)

@@ -68,26 +68,29 @@ class Parser {
                                                       : "cannot open deck file '" + path.string() + "': no such file");
       return;
     }
-    auto size = fs::file_size(path, ec);
-    if (ec || size > limits_.max_file_size) {
+    auto too_large = [&] {
       // Limits below 1 MiB printed as "0 MiB"; say bytes unless the limit is whole MiB.
       std::size_t mib = limits_.max_file_size >> 20;
       std::string limit = mib > 0 && (mib << 20) == limits_.max_file_size
                               ? std::to_string(mib) + " MiB"
                               : std::to_string(limits_.max_file_size) + " bytes";
       diag_.error(included_from, "deck file '" + path.string() + "' is larger than " + limit);
-      return;
-    }
+    };
+    auto size = fs::file_size(path, ec);
+    if (ec || size > limits_.max_file_size) return too_large();
     std::ifstream in(path, std::ios::binary);
     if (!in) {
       diag_.error(included_from, "cannot read deck file '" + path.string() + "'");
       return;
     }
-    std::ostringstream ss;
-    ss << in.rdbuf();
+    // Read at most one byte past the limit: files such as those in /proc report size 0.
+    std::string text(limits_.max_file_size + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limits_.max_file_size) return too_large();
     include_stack_.push_back(canonical);
     deck_.files.push_back(path.string());
-    parse_text(ss.str(), path.string(), path.parent_path());
+    parse_text(std::move(text), path.string(), path.parent_path());
     include_stack_.pop_back();
   }
 

@@ -19,4 +19,44 @@ void GroupSelection::resolve(const Particles& particles, const SourceLocation& w
   }
 }
 
+void add_selection_params(Schema& schema, const std::string& what) {
+  add_groups_param(schema, what);
+  schema.function("region", dim::none,
+                  "only particles inside this region at the start: an expression of x, y, z, nonzero inside, "
+                  "e.g. 'x < x_grip' with a deck variable x_grip")
+      .optional();
+}
+
+ParticleSelection::ParticleSelection(const Params& params)
+    : groups_(params.names("groups")), where_(params.where("groups")) {
+  if (params.has("region")) region_ = params.function("region");
+}
+
+void ParticleSelection::resolve(const Particles& p) {
+  groups_.resolve(p, where_);
+  ids_.clear();
+  const FieldArray& x = p.field("position");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!groups_.contains(p.group[i])) continue;
+    if (region_) {
+      std::array<double, 3> pos{0.0, 0.0, 0.0};
+      for (int d = 0; d < p.dimension(); ++d) pos[d] = x.at(i)[d];
+      if ((*region_)(pos, 0.0) == 0.0) continue;
+    }
+    ids_.insert(p.id[i]);
+  }
+  indexed_size_ = static_cast<std::size_t>(-1);
+}
+
+const std::vector<std::size_t>& ParticleSelection::indices(const Particles& p) {
+  if (indexed_size_ != p.size()) {
+    // Particles were inserted or removed since the last look-up: find ours by id again.
+    indices_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (ids_.count(p.id[i])) indices_.push_back(i);
+    indexed_size_ = p.size();
+  }
+  return indices_;
+}
+
 }  // namespace adaptsph

@@ -14,9 +14,12 @@ const std::vector<FieldSpec>& standard_fields() {
       {"density", FieldKind::scalar, "mass density (kg/m^3)"},
       {"density_rate", FieldKind::scalar, "rate of density from the continuity equation (kg/m^3/s)", true},
       {"pressure", FieldKind::scalar, "pressure (Pa)"},
+      {"sound_speed", FieldKind::scalar, "speed of sound (m/s), from the equation of state"},
+      {"velocity_gradient", FieldKind::tensor, "SPH velocity gradient dv_a/dx_b (1/s)"},
       {"stress", FieldKind::tensor, "deviatoric Cauchy stress (Pa)"},
       {"von_mises", FieldKind::scalar, "von Mises equivalent stress (Pa)"},
       {"plastic_strain", FieldKind::scalar, "equivalent plastic strain (1)"},
+      {"internal_energy", FieldKind::scalar, "specific internal energy from the stress power sigma:L / rho (J/kg)"},
       {"damage", FieldKind::scalar, "damage variable D in [0, 1]"},
       {"temperature", FieldKind::scalar, "temperature (K)"},
   };

@@ -1,5 +1,7 @@
 #include <adaptsph/setup.hpp>
 
+#include "sph_scheme.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,7 +21,8 @@ const std::vector<BlockRule>& deck_layout() {
       {"Geometry", K::collection, "geometry", "bodies of particles, one per sub-block"},
       {"Conditions", K::collection, "condition", "initial and boundary conditions, body forces"},
       {"Materials", K::group, "", "one sub-block per material"},
-      {"Materials/*", K::group, "", "a material's models"},
+      {"SPH", K::settings, "", "options of the SPH scheme: time step factor, artificial viscosity and stress"},
+      {"Materials/*", K::settings, "", "a material: reference density, elastic constants, particle groups"},
       {"Materials/*/EOS", K::module, "eos", "equation of state"},
       {"Materials/*/Strength", K::module, "strength", "deviatoric strength model"},
       {"Materials/*/Damage", K::module, "damage", "damage model"},
@@ -50,8 +53,19 @@ const Schema& framework_schema(const std::string& block) {
     s.names("paths", "directories or library files to search for modules, relative to the deck file").optional("");
     return s;
   }();
+  static const Schema material = [] {
+    Schema s("framework", "Material", "A material: its constants, and the particle groups made of it.");
+    s.real("density", dim::density, "reference (initial) density rho0").above(0);
+    s.real("youngs_modulus", dim::pressure, "Young's modulus E").optional().above(0);
+    s.real("poisson_ratio", dim::none, "Poisson's ratio nu").optional().at_least(-1).below(0.5);
+    s.names("groups", "particle groups of this material (geometry block names); empty means every particle")
+        .optional("");
+    return s;
+  }();
   if (block == "Problem") return problem;
   if (block == "Plugins") return plugins;
+  if (block == "SPH") return sph_schema();
+  if (block == "Material") return material;
   throw std::logic_error("no framework schema for [" + block + "]");
 }
 
@@ -123,7 +137,9 @@ void collect(const DeckBlock& b, std::vector<ModuleBlock>& found, Diagnostics& d
         collect(child, found, diag);
         break;
       case BlockRule::Kind::settings:
-        break;  // validated by Plan::build
+        // Validated by Plan::build; a material block also holds its models.
+        if (!allowed_children(child.path).empty()) collect(child, found, diag);
+        break;
     }
   }
 }
@@ -181,6 +197,23 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
         }
         loader.add_path(full);
       }
+  }
+
+  const DeckBlock no_block;
+  const DeckBlock* sph_block = deck.root.child("SPH");
+  const Params& sph = plan->block_params_.emplace_back(validate(sph_block ? *sph_block : no_block, sph_schema(), ctx, diag));
+  if (sph_block) reject_sub_blocks(*sph_block, diag);
+  plan->neighbour_skin = sph.has("neighbour_skin") ? sph.real("neighbour_skin") : 0.1;
+
+  // Materials: their constants are shared by the models inside them.
+  std::map<std::string, const Params*> materials;
+  std::vector<MaterialGroups> material_groups;
+  if (const DeckBlock* mats = deck.root.child("Materials")) {
+    for (const auto& m : mats->children) {
+      const Params& mp = plan->block_params_.emplace_back(validate(m, framework_schema("Material"), ctx, diag));
+      materials[m.path] = &mp;
+      material_groups.push_back({m.name, mp.has("groups") ? mp.names("groups") : std::vector<std::string>{}});
+    }
   }
 
   std::vector<ModuleBlock> blocks;
@@ -265,7 +298,10 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
     mi.type = pe.entry->schema.name;
     mi.params = std::move(pe.params);
     try {
-      mi.module = registry.create(*pe.entry, ModuleArgs{mi.params, pe.block->path, pe.block->name, s.dimension});
+      const Params* material = nullptr;
+      for (const auto& [path, mp] : materials)
+        if (pe.block->path.rfind(path + "/", 0) == 0) material = mp;
+      mi.module = registry.create(*pe.entry, ModuleArgs{mi.params, pe.block->path, pe.block->name, s.dimension, material});
       mi.module->declare(mi.declaration);
     } catch (const InputError& e) {
       diag.append(e.diagnostics());
@@ -281,7 +317,37 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
   std::stable_sort(plan->modules.begin(), plan->modules.end(), [](const ModuleInstance& a, const ModuleInstance& b) {
     return category_order(a.category) < category_order(b.category);
   });
+  // The kernel, and the SPH scheme for decks with materials.
+  bool writes_stress = false, needs_neighbours = !material_groups.empty();
+  for (auto& m : plan->modules) {
+    for (const auto& use : m.declaration.stages())
+      if (std::find(use.writes.begin(), use.writes.end(), "stress") != use.writes.end()) writes_stress = true;
+    needs_neighbours = needs_neighbours || m.declaration.needs_neighbours();
+    if (m.category == "kernel") {
+      plan->kernel = dynamic_cast<const KernelModule*>(m.module.get());
+      if (!plan->kernel)
+        diag.error(SourceLocation{}, m.label() + " does not implement the kernel interface (adaptsph::KernelModule)");
+    }
+  }
+  if (needs_neighbours && !deck.root.child("Kernel")) {
+    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+               "the deck has no [Kernel] block, but its SPH particles need one")
+        .notes.push_back("add: [Kernel] type = gaussian []");
+  }
+  if (diag.has_errors()) throw InputError(diag);
+
   for (auto& m : plan->modules) plan->scheduler.add(*m.module, m.declaration, m.label());
+  if (!material_groups.empty()) {
+    plan->scheme.push_back(make_neighbour_search());
+    plan->scheme.push_back(make_continuity(material_groups, sph));
+    plan->scheme.push_back(make_momentum(sph, writes_stress));
+    const char* labels[] = {"framework/neighbour_search", "framework/continuity [SPH]", "framework/momentum [SPH]"};
+    for (std::size_t k = 0; k < plan->scheme.size(); ++k) {
+      ModuleDeclaration d;
+      plan->scheme[k]->declare(d);
+      plan->scheduler.add(*plan->scheme[k], d, labels[k]);
+    }
+  }
   Diagnostics fields = plan->scheduler.check_fields({"position", "velocity", "mass", "h"});
   if (fields.has_errors()) throw InputError(fields);
   return plan;
@@ -330,10 +396,16 @@ RunSummary run(Plan& plan, std::ostream& log) {
   };
   auto finish_all = [&] {
     for (auto& m : plan.modules) m.module->finish(sim);
+    for (auto& m : plan.scheme) m->finish(sim);
   };
+  if (plan.kernel) {
+    sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
+    sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
+  }
 
   try {
     for (auto& m : plan.modules) m.module->setup(sim);
+    for (auto& m : plan.scheme) m->setup(sim);
     prepare_reset();
     if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
     log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
@@ -345,6 +417,7 @@ RunSummary run(Plan& plan, std::ostream& log) {
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
       double dt = std::numeric_limits<double>::infinity();
       for (auto& m : plan.modules) dt = std::min(dt, m.module->stable_time_step(sim));
+      for (auto& m : plan.scheme) dt = std::min(dt, m->stable_time_step(sim));
       if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
       if (!(dt > end * 1e-15))
         throw RunError("step " + std::to_string(sim.step) + ", t = " + std::to_string(sim.time) +

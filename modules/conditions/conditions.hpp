@@ -4,4 +4,5 @@
 namespace adaptsph::conditions {
 void register_gravity(Registrar&);
 void register_initial_velocity(Registrar&);
+void register_motion(Registrar&);
 }  // namespace adaptsph::conditions

@@ -160,7 +160,12 @@ class VtkOutput : public Module {
   std::vector<std::pair<double, std::string>> frames_;
 };
 
+}  // namespace
+void register_history(Registrar& r);
+namespace {
+
 void register_output(Registrar& r) {
+  register_history(r);
   Schema s("output", "vtk",
            "Particles as VTK XML PolyData (.vtp, binary, zlib) per output time, with a .pvd collection for ParaView.");
   s.real("interval", dim::time, "simulated time between files; 0 writes every step").optional("0").at_least(0);

@@ -3,6 +3,8 @@
 #include <adaptsph/particles.hpp>
 #include <adaptsph/schema.hpp>
 
+#include <optional>
+#include <unordered_set>
 #include <vector>
 
 namespace adaptsph {
@@ -24,6 +26,30 @@ class ADAPTSPH_API GroupSelection {
   std::vector<std::string> names_;
   std::vector<char> member_;
   bool all_ = true;
+};
+
+/// Adds `groups` and an optional `region` (an expression of x, y, z, nonzero inside) to a schema.
+ADAPTSPH_API void add_selection_params(Schema& schema, const std::string& what);
+
+/// A fixed set of particles: those of the groups that lie inside the region at setup. Followed by
+/// id, so it stays right when particles are inserted or removed.
+class ADAPTSPH_API ParticleSelection {
+ public:
+  ParticleSelection() = default;
+  /// Reads `groups` and `region` from parameters declared by add_selection_params.
+  explicit ParticleSelection(const Params& params);
+  void resolve(const Particles& particles);
+  /// Indices of the selected particles now.
+  const std::vector<std::size_t>& indices(const Particles& particles);
+  std::size_t size() const { return ids_.size(); }
+
+ private:
+  GroupSelection groups_;
+  SourceLocation where_;
+  std::optional<Expression> region_;
+  std::unordered_set<std::int64_t> ids_;
+  std::vector<std::size_t> indices_;
+  std::size_t indexed_size_ = static_cast<std::size_t>(-1);
 };
 
 }  // namespace adaptsph

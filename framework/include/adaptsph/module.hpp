@@ -50,6 +50,10 @@ class ADAPTSPH_API ModuleDeclaration {
   ModuleDeclaration& writes(std::vector<std::string> fields);
   /// A field outside the standard catalogue that this module introduces.
   ModuleDeclaration& defines(FieldSpec spec);
+  /// This module loops over neighbour pairs: the deck needs a [Kernel], and the neighbour
+  /// list is brought up to date before the density stage.
+  ModuleDeclaration& uses_neighbours() { neighbours_ = true; return *this; }
+  bool needs_neighbours() const { return neighbours_; }
 
   const std::vector<StageUse>& stages() const { return stages_; }
   const std::vector<std::string>& initialised() const { return initialised_; }
@@ -59,6 +63,7 @@ class ADAPTSPH_API ModuleDeclaration {
   std::vector<StageUse> stages_;
   std::vector<std::string> initialised_;
   std::vector<FieldSpec> defined_;
+  bool neighbours_ = false;
 };
 
 /// Everything a factory needs to build a module from its deck block.
@@ -67,6 +72,9 @@ struct ADAPTSPH_API ModuleArgs {
   std::string block_path;  ///< "Outputs/vtk"
   std::string block_name;  ///< "vtk"
   int dimension;
+  /// For modules inside [Materials/<name>]: the material block's parameters (density, moduli,
+  /// groups), shared by its EOS, strength and damage models.
+  const Params* material = nullptr;
 };
 
 class ADAPTSPH_API Module {

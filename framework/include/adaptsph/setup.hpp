@@ -1,10 +1,12 @@
 #pragma once
 // From a parsed deck to a validated, wired simulation: the deck's block layout, validation of
 // every block against its schema (all errors at once), module construction, and the run loop.
+#include <adaptsph/kernel.hpp>
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/scheduler.hpp>
 #include <adaptsph/simulation.hpp>
 
+#include <deque>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -49,7 +51,15 @@ class ADAPTSPH_API Plan {
   ProblemSettings settings;
   DeckVariables variables;
   std::vector<ModuleInstance> modules;  ///< geometry first, then conditions, then in deck order
+  /// The SPH scheme the framework adds for decks with [Materials]: neighbour search, continuity,
+  /// momentum. Set up after the deck's modules.
+  std::vector<std::unique_ptr<Module>> scheme;
+  const KernelModule* kernel = nullptr;  ///< the [Kernel] module, if any
+  double neighbour_skin = 0.1;
   Scheduler scheduler;
+
+ private:
+  std::deque<Params> block_params_;  ///< framework blocks' parameters, referenced by modules
 };
 
 struct RunSummary {

@@ -1,10 +1,14 @@
 #pragma once
 // The running state of one simulation: particles, time, and the problem settings.
+#include <adaptsph/kernel.hpp>
+#include <adaptsph/neighbours.hpp>
 #include <adaptsph/particles.hpp>
 #include <adaptsph/values.hpp>
 
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +44,16 @@ class ADAPTSPH_API Simulation {
   double dt = 0.0;       ///< the step being taken (set before the predict stage)
   long long step = 0;    ///< steps completed
 
+  /// The deck's kernel, tabulated; null when the deck has no [Kernel].
+  const Kernel* kernel() const { return kernel_.get(); }
+  void set_kernel(std::shared_ptr<const Kernel> k) { kernel_ = std::move(k); }
+  /// Up to date from the neighbour_search stage on, for modules that declared uses_neighbours().
+  NeighbourList neighbours;
+
+  /// Named scalars modules publish each step (a grip's reaction force, a tool's position);
+  /// history outputs write them as columns.
+  std::map<std::string, double> monitors;
+
   /// Where modules report progress (the terminal in `adaptsph run`).
   std::ostream& log() const { return *log_; }
   void set_log(std::ostream& out) { log_ = &out; }
@@ -48,6 +62,7 @@ class ADAPTSPH_API Simulation {
   ProblemSettings settings_;
   DeckVariables variables_;
   std::ostream* log_ = &std::cout;
+  std::shared_ptr<const Kernel> kernel_;
 };
 
 }  // namespace adaptsph

@@ -1,0 +1,317 @@
+#include "sph_scheme.hpp"
+
+#include <adaptsph/groups.hpp>
+#include <adaptsph/parallel.hpp>
+#include <adaptsph/simulation.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace adaptsph {
+
+const Schema& sph_schema() {
+  static const Schema s = [] {
+    Schema s("framework", "SPH", "Options of the SPH scheme for continua; each is off unless set.");
+    s.real("cfl", dim::none, "time step factor: dt = cfl * min(h / (c + |v|), sqrt(h / |a|))")
+        .optional("0.3")
+        .above(0)
+        .at_most(1);
+    s.real("viscosity_alpha", dim::none,
+           "Monaghan artificial viscosity, linear term (recommended 1 for impacts, 0.1-0.5 for quasi-static)")
+        .optional("0")
+        .at_least(0);
+    s.real("viscosity_beta", dim::none, "Monaghan artificial viscosity, quadratic term (recommended 2 alpha)")
+        .optional("0")
+        .at_least(0);
+    s.real("artificial_stress", dim::none,
+           "Gray-Monaghan artificial stress factor epsilon against tensile instability (recommended 0.3)")
+        .optional("0")
+        .at_least(0)
+        .at_most(1);
+    s.real("artificial_stress_exponent", dim::none, "exponent n of the artificial stress (recommended 4)")
+        .optional("4")
+        .above(0);
+    s.boolean("gradient_correction",
+              "correct the velocity gradient so it is exact for linear velocity fields (Bonet & Lok 1999): no "
+              "spurious stress from rigid rotation or at free surfaces")
+        .optional("true");
+    s.real("neighbour_skin", dim::none, "extra neighbour search radius, as a fraction of the largest support")
+        .optional("0.1")
+        .at_least(0)
+        .at_most(1);
+    return s;
+  }();
+  return s;
+}
+
+namespace {
+
+class NeighbourSearch : public Module {
+ public:
+  void declare(ModuleDeclaration& d) const override {
+    d.runs_at(Stage::neighbour_search).reads({"position", "h"});
+  }
+  void run(Stage, Simulation& sim) override { sim.neighbours.update(sim.particles); }
+};
+
+// ---- continuity (eq. 4) and velocity gradient ----
+
+class Continuity : public Module {
+ public:
+  Continuity(std::vector<MaterialGroups> m, bool correct) : materials_(std::move(m)), correct_(correct) {}
+
+  void declare(ModuleDeclaration& d) const override {
+    d.uses_neighbours();
+    d.runs_at(Stage::density)
+        .reads({"position", "velocity", "mass", "h", "density"})
+        .writes({"density", "density_rate", "velocity_gradient"});
+  }
+
+  void setup(Simulation& sim) override {
+    // Every particle needs exactly one material: its density and stress evolve by its laws.
+    const Particles& p = sim.particles;
+    std::vector<int> owners(p.group_names().size(), 0);
+    for (const auto& m : materials_) {
+      if (m.groups.empty()) {
+        for (auto& o : owners) ++o;
+        continue;
+      }
+      for (const auto& g : m.groups) {
+        int k = p.find_group(g);
+        if (k < 0)
+          throw InputError(SourceLocation{}, "[Materials/" + m.name + "] 'groups': there is no particle group '" + g + "'",
+                           {suggestion_note(g, p.group_names(), "groups")});
+        ++owners[k];
+      }
+    }
+    for (std::size_t g = 0; g < owners.size(); ++g) {
+      if (owners[g] == 0)
+        throw InputError(SourceLocation{}, "particle group '" + p.group_names()[g] + "' has no material",
+                         {"list it in the 'groups' of a [Materials/<name>] block"});
+      if (owners[g] > 1)
+        throw InputError(SourceLocation{}, "particle group '" + p.group_names()[g] + "' belongs to several materials",
+                         {"each group may appear in the 'groups' of one material only"});
+    }
+  }
+
+  void run(Stage, Simulation& sim) override {
+    if (sim.dimension() == 2)
+      compute<2>(sim);
+    else
+      compute<3>(sim);
+  }
+
+ private:
+  template <int D>
+  void compute(Simulation& sim) {
+    Particles& p = sim.particles;
+    const Kernel& kernel = *sim.kernel();
+    const NeighbourList& nl = sim.neighbours;
+    const std::size_t n = p.size();
+    const double* x = p.field("position").data.data();
+    const double* v = p.field("velocity").data.data();
+    const double* m = p.field("mass").data.data();
+    const double* h = p.field("h").data.data();
+    double* rho = p.field("density").data.data();
+    double* rate = p.field("density_rate").data.data();
+    double* grad = p.field("velocity_gradient").data.data();
+#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      double drho = 0.0;
+      double L[D * D] = {};
+      Eigen::Matrix<double, D, D> M = Eigen::Matrix<double, D, D>::Zero();  // sum V_j (x_j - x_i) (x) grad W
+      for (std::uint32_t j : nl.of(i)) {
+        double dx[D], r2 = 0.0;
+        for (int a = 0; a < D; ++a) {
+          dx[a] = x[i * D + a] - x[j * D + a];
+          r2 += dx[a] * dx[a];
+        }
+        const double F = kernel.gradient_over_r(std::sqrt(r2), 0.5 * (h[i] + h[j]));
+        if (F == 0.0) continue;
+        const double vol = m[j] / rho[j];
+        for (int a = 0; a < D; ++a) {
+          const double dv = v[j * D + a] - v[i * D + a];
+          drho -= m[j] * dv * F * dx[a];  // m_j (v_i - v_j) . grad_i W, eq. 4
+          for (int b = 0; b < D; ++b) {
+            L[a * D + b] += vol * dv * F * dx[b];
+            M(a, b) -= vol * dx[a] * F * dx[b];
+          }
+        }
+      }
+      rate[i] = drho;
+      Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> Li(grad + i * D * D);
+      Li = Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(L);
+      // Bonet-Lok: L M^-1 is exact for linear velocity fields; skip near-singular M (too few neighbours).
+      if (correct_ && std::fabs(M.determinant()) > 1e-3 * std::pow(M.norm() / std::sqrt(double(D)), D)) {
+        Li = (Li * M.inverse()).eval();
+        rate[i] = -rho[i] * Li.trace();  // eq. 2 with the corrected divergence
+      }
+    }
+    // Density is advanced after all rates are known: the gradient above used the old densities.
+    const double dt = sim.dt;
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) rho[i] += dt * rate[i];
+  }
+
+  std::vector<MaterialGroups> materials_;
+  bool correct_;
+};
+
+// ---- momentum (eq. 3) ----
+
+class Momentum : public Module {
+ public:
+  Momentum(const Params& sph, bool deviatoric)
+      : cfl_(sph.real("cfl")),
+        alpha_(sph.real("viscosity_alpha")),
+        beta_(sph.real("viscosity_beta")),
+        eps_(sph.real("artificial_stress")),
+        n_(sph.real("artificial_stress_exponent")),
+        deviatoric_(deviatoric) {}
+
+  void declare(ModuleDeclaration& d) const override {
+    d.uses_neighbours();
+    std::vector<std::string> reads = {"position", "velocity", "mass", "h", "density", "pressure", "sound_speed",
+                                      "velocity_gradient"};
+    if (deviatoric_) reads.push_back("stress");
+    d.runs_at(Stage::acceleration).reads(reads).writes({"acceleration", "internal_energy"});
+  }
+
+  void run(Stage, Simulation& sim) override {
+    if (sim.dimension() == 2)
+      compute<2>(sim);
+    else
+      compute<3>(sim);
+  }
+
+  // CFL on the sound speed and an acceleration criterion, from the state of the last step.
+  double stable_time_step(const Simulation& sim) const override {
+    const Particles& p = sim.particles;
+    const int D = p.dimension();
+    const double* v = p.field("velocity").data.data();
+    const double* a = p.field("acceleration").data.data();
+    const double* h = p.field("h").data.data();
+    const double* c = p.field("sound_speed").data.data();
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      double v2 = 0, a2 = 0;
+      for (int k = 0; k < D; ++k) {
+        v2 += v[i * D + k] * v[i * D + k];
+        a2 += a[i * D + k] * a[i * D + k];
+      }
+      double speed = c[i] + std::sqrt(v2);
+      if (speed > 0) dt = std::min(dt, cfl_ * h[i] / speed);
+      if (a2 > 0) dt = std::min(dt, cfl_ * std::sqrt(h[i] / std::sqrt(a2)));
+    }
+    return dt;
+  }
+
+ private:
+  template <int D>
+  void compute(Simulation& sim) {
+    Particles& p = sim.particles;
+    const Kernel& kernel = *sim.kernel();
+    const NeighbourList& nl = sim.neighbours;
+    const std::size_t n = p.size();
+    const double* x = p.field("position").data.data();
+    const double* v = p.field("velocity").data.data();
+    const double* m = p.field("mass").data.data();
+    const double* h = p.field("h").data.data();
+    const double* rho = p.field("density").data.data();
+    const double* pr = p.field("pressure").data.data();
+    const double* c = p.field("sound_speed").data.data();
+    const double* S = deviatoric_ ? p.field("stress").data.data() : nullptr;
+    double* acc = p.field("acceleration").data.data();
+    const double* L = p.field("velocity_gradient").data.data();
+    double* energy = p.field("internal_energy").data.data();
+    const double dt = sim.dt;
+
+    // sigma_i / rho_i^2 and the artificial stress R_i per particle, once.
+    sigma_.assign(n * D * D, 0.0);
+    artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Matrix<double, D, D> s = Eigen::Matrix<double, D, D>::Identity() * -pr[i];  // eq. 5
+      if (S)
+        for (int a = 0; a < D; ++a)
+          for (int b = 0; b < D; ++b) s(a, b) += S[i * D * D + a * D + b];
+      const double inv_rho2 = 1.0 / (rho[i] * rho[i]);
+      double power = 0.0;  // sigma : L, the stress power per unit volume
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) {
+          sigma_[i * D * D + a * D + b] = s(a, b) * inv_rho2;
+          power += s(a, b) * L[i * D * D + a * D + b];
+        }
+      energy[i] += dt * power / rho[i];
+      if (eps_ > 0) {
+        // Gray, Monaghan & Swift (2001): repulsion against tensile principal stresses only.
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> es(s);
+        Eigen::Matrix<double, D, 1> r = es.eigenvalues();
+        for (int k = 0; k < D; ++k) r(k) = r(k) > 0 ? -eps_ * r(k) * inv_rho2 : 0.0;
+        Eigen::Matrix<double, D, D> R = es.eigenvectors() * r.asDiagonal() * es.eigenvectors().transpose();
+        for (int a = 0; a < D; ++a)
+          for (int b = 0; b < D; ++b) artificial_[i * D * D + a * D + b] = R(a, b);
+      }
+    }
+
+#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      double ai[D] = {};
+      const double spacing_i = std::pow(m[i] / rho[i], 1.0 / D);
+      for (std::uint32_t j : nl.of(i)) {
+        double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
+        for (int a = 0; a < D; ++a) {
+          dx[a] = x[i * D + a] - x[j * D + a];
+          dv[a] = v[i * D + a] - v[j * D + a];
+          r2 += dx[a] * dx[a];
+          vdotx += dv[a] * dx[a];
+        }
+        const double r = std::sqrt(r2);
+        const double hij = 0.5 * (h[i] + h[j]);
+        const double F = kernel.gradient_over_r(r, hij);
+        if (F == 0.0) continue;
+        // Monaghan artificial viscosity, only for approaching pairs.
+        double visc = 0.0;
+        if ((alpha_ > 0 || beta_ > 0) && vdotx < 0) {
+          const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
+          visc = (-alpha_ * 0.5 * (c[i] + c[j]) * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
+        }
+        double fn = 0.0;
+        if (eps_ > 0) {
+          const double spacing = 0.5 * (spacing_i + std::pow(m[j] / rho[j], 1.0 / D));
+          fn = std::pow(kernel.value(r, hij) / kernel.value(spacing, hij), n_);
+        }
+        for (int a = 0; a < D; ++a) {
+          double t = 0.0;
+          for (int b = 0; b < D; ++b) {
+            double T = sigma_[i * D * D + a * D + b] + sigma_[j * D * D + a * D + b];  // eq. 3
+            if (eps_ > 0) T += fn * (artificial_[i * D * D + a * D + b] + artificial_[j * D * D + a * D + b]);
+            if (a == b) T -= visc;
+            t += T * dx[b];
+          }
+          ai[a] += m[j] * t * F;
+        }
+      }
+      for (int a = 0; a < D; ++a) acc[i * D + a] += ai[a];
+    }
+  }
+
+  double cfl_, alpha_, beta_, eps_, n_;
+  bool deviatoric_;
+  std::vector<double> sigma_, artificial_;
+};
+
+}  // namespace
+
+std::unique_ptr<Module> make_neighbour_search() { return std::make_unique<NeighbourSearch>(); }
+std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph) {
+  return std::make_unique<Continuity>(std::move(m), sph.boolean("gradient_correction"));
+}
+std::unique_ptr<Module> make_momentum(const Params& sph, bool deviatoric) {
+  return std::make_unique<Momentum>(sph, deviatoric);
+}
+
+}  // namespace adaptsph

@@ -1,0 +1,27 @@
+#pragma once
+// The SPH equations for continua that every material scene shares: neighbour search, continuity
+// (eq. 4) with the velocity gradient, and momentum (eq. 3) with optional artificial viscosity and
+// artificial stress. The framework adds these when the deck has [Materials].
+#include <adaptsph/module.hpp>
+
+#include <memory>
+#include <vector>
+
+namespace adaptsph {
+
+/// The [SPH] block: scheme options, each off unless the deck asks.
+const Schema& sph_schema();
+
+struct MaterialGroups {
+  std::string name;                 ///< the [Materials/<name>] block
+  std::vector<std::string> groups;  ///< empty: every particle
+};
+
+/// Brings the neighbour list up to date (stage neighbour_search).
+std::unique_ptr<Module> make_neighbour_search();
+/// Continuity and velocity gradient (stage density); checks every particle has one material.
+std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> materials, const Params& sph);
+/// Momentum equation and the CFL time step (stage acceleration).
+std::unique_ptr<Module> make_momentum(const Params& sph, bool with_deviatoric_stress);
+
+}  // namespace adaptsph

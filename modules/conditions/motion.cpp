@@ -1,0 +1,108 @@
+// condition/fixed and condition/prescribed_velocity: particles whose motion is imposed (grips,
+// clamps, moving tools). They run at the predict and integration stages, before the integrator,
+// so the integrator's kicks add nothing and the drift uses the imposed velocity.
+#include "conditions.hpp"
+
+#include <adaptsph/groups.hpp>
+#include <adaptsph/simulation.hpp>
+
+namespace adaptsph::conditions {
+namespace {
+
+class ImposedMotion : public Module {
+ public:
+  explicit ImposedMotion(const ModuleArgs& a) : selection_(a.params), block_(a.block_path) {
+    if (a.params.has("velocity")) velocity_ = a.params.vector_function("velocity");
+  }
+
+  void declare(ModuleDeclaration& d) const override {
+    d.runs_at(Stage::predict).writes({"velocity", "acceleration"});
+    d.runs_at(Stage::integration).writes({"velocity", "acceleration"});
+  }
+
+  void setup(Simulation& sim) override {
+    selection_.resolve(sim.particles);
+    if (selection_.size() == 0)
+      throw InputError(SourceLocation{}, "[" + block_ + "] selects no particles; check 'groups' and 'region'");
+    const Particles& p = sim.particles;
+    start_.assign(p.dimension(), 0.0);
+    for (std::size_t i : selection_.indices(sim.particles))
+      for (int d = 0; d < p.dimension(); ++d) start_[d] += p.field("position").at(i)[d];
+    for (auto& s : start_) s /= static_cast<double>(selection_.size());
+    impose(sim, sim.time);
+    publish(sim);
+  }
+
+  void run(Stage stage, Simulation& sim) override {
+    if (stage == Stage::integration) publish(sim);
+    // Half a step ahead for the drift, the end of the step for the final velocity.
+    impose(sim, stage == Stage::predict ? sim.time + 0.5 * sim.dt : sim.time + sim.dt);
+  }
+
+ private:
+  void impose(Simulation& sim, double t) {
+    Particles& p = sim.particles;
+    FieldArray& x = p.field("position");
+    FieldArray& v = p.field("velocity");
+    FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
+    const int dim = p.dimension();
+    for (std::size_t i : selection_.indices(p)) {
+      std::array<double, 3> vel{0.0, 0.0, 0.0};
+      if (!velocity_.components.empty()) {
+        std::array<double, 3> pos{0.0, 0.0, 0.0};
+        for (int d = 0; d < dim; ++d) pos[d] = x.at(i)[d];
+        vel = velocity_(pos, t);
+      }
+      for (int d = 0; d < dim; ++d) {
+        v.at(i)[d] = vel[d];
+        if (a) a->at(i)[d] = 0.0;
+      }
+    }
+  }
+
+  // The force the rest of the body exerts on the imposed particles (before it is cancelled) and
+  // their mean displacement: a grip's force and elongation.
+  void publish(Simulation& sim) {
+    Particles& p = sim.particles;
+    const int dim = p.dimension();
+    const char* axis[] = {"x", "y", "z"};
+    std::vector<double> force(dim, 0.0), centre(dim, 0.0);
+    const FieldArray& x = p.field("position");
+    const FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
+    const double* m = p.field("mass").data.data();
+    const auto& idx = selection_.indices(p);
+    for (std::size_t i : idx)
+      for (int d = 0; d < dim; ++d) {
+        if (a) force[d] += m[i] * a->at(i)[d];
+        centre[d] += x.at(i)[d];
+      }
+    for (int d = 0; d < dim; ++d) {
+      sim.monitors[block_ + "/force_" + axis[d]] = force[d];
+      sim.monitors[block_ + "/displacement_" + axis[d]] = idx.empty() ? 0.0 : centre[d] / idx.size() - start_[d];
+    }
+  }
+
+  ParticleSelection selection_;
+  std::string block_;
+  std::vector<double> start_;
+  VectorExpression velocity_;
+};
+
+}  // namespace
+
+void register_motion(Registrar& r) {
+  {
+    Schema s("condition", "fixed", "Particles held at rest (a clamp, a fixed grip).");
+    add_selection_params(s, "that are fixed");
+    r.add<ImposedMotion>(std::move(s));
+  }
+  {
+    Schema s("condition", "prescribed_velocity",
+             "Particles moving with a prescribed velocity v(x, y, z, t) (a moving grip, a punch).");
+    s.vector_function("velocity", dim::velocity, "one expression per component, e.g. '0, v0 * min(t / t_ramp, 1)'");
+    add_selection_params(s, "that move so");
+    r.add<ImposedMotion>(std::move(s));
+  }
+}
+
+}  // namespace adaptsph::conditions

@@ -1,0 +1,140 @@
+// output/history: a CSV time history of global quantities, one row per output time: time, step,
+// particle count, mass, linear and angular momentum, kinetic and internal energy, the largest von
+// Mises stress, and every monitor a module publishes (a grip's force and displacement).
+#include <adaptsph/plugin.hpp>
+#include <adaptsph/simulation.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+namespace adaptsph {
+namespace {
+
+class History : public Module {
+ public:
+  explicit History(const ModuleArgs& a)
+      : interval_(a.params.real("interval")),
+        every_(a.params.integer("every")),
+        file_(a.params.has("file") ? a.params.string("file") : a.block_name + ".csv") {}
+
+  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::diagnostics); }
+
+  void setup(Simulation& sim) override {
+    path_ = sim.output_directory() / file_;
+    out_.open(path_);
+    if (!out_) throw RunError("output/history: cannot write " + path_.string());
+  }
+
+  void run(Stage, Simulation& sim) override {
+    bool due = sim.step % every_ == 0 && sim.time + 1e-12 * std::max(interval_, 1e-300) >= next_;
+    bool last = sim.time >= sim.settings().end_time * (1 - 1e-12);
+    if (!due && !last) return;
+    write(sim);
+    if (interval_ > 0)
+      while (next_ <= sim.time * (1 + 1e-12)) next_ += interval_;
+  }
+
+  void finish(Simulation& sim) override {
+    if (last_step_ != sim.step) write(sim);
+    out_.flush();
+  }
+
+ private:
+  void write(Simulation& sim) {
+    const Particles& p = sim.particles;
+    const int D = p.dimension();
+    const double* x = p.field("position").data.data();
+    const double* v = p.field("velocity").data.data();
+    const double* m = p.field("mass").data.data();
+    const double* e = p.has_field("internal_energy") ? p.field("internal_energy").data.data() : nullptr;
+    const double* vm = p.has_field("von_mises") ? p.field("von_mises").data.data() : nullptr;
+    double mass = 0, kinetic = 0, internal = 0, mises = 0;
+    double mom[3] = {0, 0, 0}, ang[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double* xi = x + i * D;
+      const double* vi = v + i * D;
+      double v2 = 0;
+      for (int d = 0; d < D; ++d) {
+        mom[d] += m[i] * vi[d];
+        v2 += vi[d] * vi[d];
+      }
+      mass += m[i];
+      kinetic += 0.5 * m[i] * v2;
+      if (e) internal += m[i] * e[i];
+      if (vm) mises = std::max(mises, vm[i]);
+      // L = sum m x cross v; in 2D only its z component exists.
+      if (D == 2) {
+        ang[2] += m[i] * (xi[0] * vi[1] - xi[1] * vi[0]);
+      } else {
+        ang[0] += m[i] * (xi[1] * vi[2] - xi[2] * vi[1]);
+        ang[1] += m[i] * (xi[2] * vi[0] - xi[0] * vi[2]);
+        ang[2] += m[i] * (xi[0] * vi[1] - xi[1] * vi[0]);
+      }
+    }
+    if (!header_written_) {
+      // Columns are fixed by the first row; monitors published later are not added.
+      out_ << "time,step,dt,particles,mass";
+      for (int d = 0; d < D; ++d) out_ << ",momentum_" << "xyz"[d];
+      if (D == 2) out_ << ",angular_momentum_z";
+      else out_ << ",angular_momentum_x,angular_momentum_y,angular_momentum_z";
+      out_ << ",kinetic_energy";
+      if (e) out_ << ",internal_energy";
+      if (vm) out_ << ",max_von_mises";
+      for (const auto& [name, value] : sim.monitors) {
+        monitors_.push_back(name);
+        out_ << ',' << name;
+      }
+      out_ << '\n';
+      header_written_ = true;
+    }
+    char buf[64];
+    auto put = [&](double value) {
+      std::snprintf(buf, sizeof buf, ",%.17g", value);
+      out_ << buf;
+    };
+    std::snprintf(buf, sizeof buf, "%.17g", sim.time);
+    out_ << buf << ',' << sim.step;
+    put(sim.dt);
+    out_ << ',' << p.size();
+    put(mass);
+    for (int d = 0; d < D; ++d) put(mom[d]);
+    if (D == 2) put(ang[2]);
+    else for (int d = 0; d < 3; ++d) put(ang[d]);
+    put(kinetic);
+    if (e) put(internal);
+    if (vm) put(mises);
+    for (const auto& name : monitors_) {
+      auto it = sim.monitors.find(name);
+      put(it == sim.monitors.end() ? 0.0 : it->second);
+    }
+    out_ << '\n';
+    out_.flush();  // a run that stops early keeps every row written
+    last_step_ = sim.step;
+  }
+
+  double interval_;
+  long long every_;
+  std::string file_;
+  std::filesystem::path path_;
+  std::ofstream out_;
+  double next_ = 0.0;
+  bool header_written_ = false;
+  long long last_step_ = -1;
+  std::vector<std::string> monitors_;
+};
+
+}  // namespace
+
+void register_history(Registrar& r) {
+  Schema s("output", "history",
+           "CSV time history: time, step, dt, particle count, mass, linear and angular momentum, kinetic and "
+           "internal energy, max von Mises stress, and the monitors modules publish (e.g. a grip's force_x and "
+           "displacement_x).");
+  s.real("interval", dim::time, "simulated time between rows; 0 writes every step").optional("0").at_least(0);
+  s.integer("every", "write at most every this many steps").optional("1").at_least(1);
+  s.string("file", "file name in the output directory (default: <block name>.csv)").optional();
+  r.add<History>(std::move(s));
+}
+
+}  // namespace adaptsph

@@ -1,0 +1,117 @@
+// Deviatoric strength: hypoelastic stress with the Jaumann rate (eqs. 7-9) and von Mises perfect
+// plasticity by radial return (eqs. 10-11). In 2D the state is plane strain: the out-of-plane
+// deviatoric stress is -(S_xx + S_yy), which the rate equations keep exactly.
+#include "solid.hpp"
+
+#include <adaptsph/parallel.hpp>
+#include <adaptsph/simulation.hpp>
+
+#include <cmath>
+
+namespace adaptsph::solid {
+namespace {
+
+class Strength : public Module {
+ public:
+  Strength(const ModuleArgs& a, std::string name, bool plastic)
+      : material_(MaterialConstants::from(a)), groups_(material_.groups), plastic_(plastic) {
+    material_.require_elastic("strength/" + name);
+    shear_ = material_.shear_modulus();
+    if (plastic) yield_ = a.params.real("yield_stress");
+  }
+
+  void declare(ModuleDeclaration& d) const override {
+    std::vector<std::string> writes = {"stress", "von_mises"};
+    if (plastic_) writes.push_back("plastic_strain");
+    d.runs_at(Stage::strength).reads({"velocity_gradient", "stress"}).writes(writes);
+  }
+  void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
+
+  void run(Stage, Simulation& sim) override {
+    if (sim.dimension() == 2)
+      update<2>(sim);
+    else
+      update<3>(sim);
+  }
+
+ private:
+  template <int D>
+  void update(Simulation& sim) {
+    Particles& p = sim.particles;
+    const std::size_t n = p.size();
+    const double* L = p.field("velocity_gradient").data.data();
+    double* S = p.field("stress").data.data();
+    double* vm = p.field("von_mises").data.data();
+    double* ep = plastic_ ? p.field("plastic_strain").data.data() : nullptr;
+    const double dt = sim.dt, G = shear_;
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!groups_.contains(p.group[i])) continue;
+      const double* l = L + i * D * D;
+      double* s = S + i * D * D;
+      double eps[D][D], rot[D][D], tr = 0.0;
+      for (int a = 0; a < D; ++a) {
+        for (int b = 0; b < D; ++b) {
+          eps[a][b] = 0.5 * (l[a * D + b] + l[b * D + a]);  // eq. 8
+          rot[a][b] = 0.5 * (l[a * D + b] - l[b * D + a]);  // eq. 9
+        }
+        tr += eps[a][a];
+      }
+      double rate[D][D];
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) {
+          // eq. 7: 2G (eps - tr/3 I) + S Omega^T + Omega S
+          double r = 2.0 * G * (eps[a][b] - (a == b ? tr / 3.0 : 0.0));
+          for (int k = 0; k < D; ++k) r += s[a * D + k] * rot[b][k] + rot[a][k] * s[k * D + b];
+          rate[a][b] = r;
+        }
+      double j2 = 0.0;  // S:S / 2
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) {
+          s[a * D + b] += dt * rate[a][b];
+          j2 += 0.5 * s[a * D + b] * s[a * D + b];
+        }
+      if (D == 2) {
+        const double szz = -(s[0] + s[3]);  // plane strain, trace-free deviator
+        j2 += 0.5 * szz * szz;
+      }
+      double mises = std::sqrt(3.0 * j2);
+      if (plastic_ && mises > yield_) {
+        const double f = yield_ / mises;  // eqs. 10-11: radial return onto the yield surface
+        for (int k = 0; k < D * D; ++k) s[k] *= f;
+        ep[i] += (mises - yield_) / (3.0 * G);
+        mises = yield_;
+      }
+      vm[i] = mises;
+    }
+  }
+
+  MaterialConstants material_;
+  GroupSelection groups_;
+  bool plastic_;
+  double shear_ = 0.0, yield_ = 0.0;
+};
+
+class Elastic : public Strength {
+ public:
+  explicit Elastic(const ModuleArgs& a) : Strength(a, "elastic", false) {}
+};
+class VonMises : public Strength {
+ public:
+  explicit VonMises(const ModuleArgs& a) : Strength(a, "von_mises", true) {}
+};
+
+}  // namespace
+
+void register_strength(Registrar& r) {
+  r.add<Elastic>(Schema("strength", "elastic",
+                        "Hypoelastic deviatoric stress with the Jaumann rate (eqs. 7-9); G from the material's E, nu. "
+                        "2D is plane strain."));
+  Schema s("strength", "von_mises",
+           "Elastic-perfectly plastic: von Mises yield with radial return (eqs. 10-11), tracking the equivalent "
+           "plastic strain. 2D is plane strain.");
+  s.real("yield_stress", dim::pressure, "yield strength sigma_y").above(0);
+  r.add<VonMises>(std::move(s));
+}
+
+}  // namespace adaptsph::solid
