@@ -23,6 +23,9 @@
 
 namespace adaptsph {
 
+KernelModule::~KernelModule() = default;
+
+
 namespace {
 
 std::string number(double x) {

@@ -11,6 +11,7 @@ namespace adaptsph {
 ///   W(r, h) = normalisation(d) / h^d * shape(r / h), zero for r / h >= support().
 class ADAPTSPH_API KernelModule : public Module {
  public:
+  ~KernelModule() override;  // out of line: one type_info in the framework, for dynamic_cast across libraries
   virtual double support() const = 0;                     ///< radius of the support, in units of h
   virtual double shape(double q) const = 0;               ///< w(q)
   virtual double shape_derivative(double q) const = 0;    ///< dw/dq
