@@ -414,14 +414,27 @@ RunSummary run(Plan& plan, std::ostream& log) {
     plan.scheduler.run_stage(Stage::diagnostics, sim);
     plan.scheduler.run_stage(Stage::output, sim);
     const double end = plan.settings.end_time;
+    double first_dt = 0.0;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
       double dt = std::numeric_limits<double>::infinity();
-      for (auto& m : plan.modules) dt = std::min(dt, m.module->stable_time_step(sim));
-      for (auto& m : plan.scheme) dt = std::min(dt, m->stable_time_step(sim));
+      std::string limiter;
+      auto consider = [&](const Module& m, const std::string& label) {
+        double d = m.stable_time_step(sim);
+        if (d < dt) {
+          dt = d;
+          limiter = label;
+        }
+      };
+      for (auto& m : plan.modules) consider(*m.module, m.label());
+      for (std::size_t k = 0; k < plan.scheme.size(); ++k) consider(*plan.scheme[k], "the SPH scheme (CFL)");
       if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
-      if (!(dt > end * 1e-15))
+      if (first_dt == 0.0) first_dt = dt;
+      // A step a million times smaller than the first means the state is blowing up.
+      if (!(dt > 1e-6 * first_dt))
         throw RunError("step " + std::to_string(sim.step) + ", t = " + std::to_string(sim.time) +
-                       " s: the time step collapsed to " + std::to_string(dt) + " s");
+                       " s: the time step collapsed to " + std::to_string(dt) + " s (first step " +
+                       std::to_string(first_dt) + " s), limited by " + limiter +
+                       "; the run is unstable (see the last output for where)");
       sim.dt = std::min(dt, end - sim.time);
       plan.scheduler.run_stage(Stage::predict, sim);
       evaluate_forces();
