@@ -54,7 +54,39 @@ class NeighbourSearch : public Module {
   void declare(ModuleDeclaration& d) const override {
     d.runs_at(Stage::neighbour_search).reads({"position", "h"});
   }
-  void run(Stage, Simulation& sim) override { sim.neighbours.update(sim.particles); }
+  void run(Stage, Simulation& sim) override {
+    sim.neighbours.update(sim.particles);
+    if (!checked_) check_counts(sim);
+    checked_ = true;
+  }
+
+ private:
+  // A smoothing length too small for the spacing leaves the SPH sums with almost no terms; that is
+  // a deck mistake, reported before the first step.
+  static void check_counts(const Simulation& sim) {
+    const Particles& p = sim.particles;
+    const int D = p.dimension();
+    const double* x = p.field("position").data.data();
+    const double* h = p.field("h").data.data();
+    const double support = sim.kernel()->support();
+    std::vector<std::size_t> counts(p.size(), 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j : sim.neighbours.of(i)) {
+        double r2 = 0.0;
+        for (int a = 0; a < D; ++a) r2 += (x[i * D + a] - x[j * D + a]) * (x[i * D + a] - x[j * D + a]);
+        if (r2 < std::pow(support * 0.5 * (h[i] + h[j]), 2)) ++counts[i];
+      }
+    if (counts.empty()) return;
+    std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
+    const std::size_t median = counts[counts.size() / 2], needed = D == 2 ? 8 : 20;
+    if (median < needed)
+      throw InputError(SourceLocation{}, "the smoothing length is too small for the particle spacing: half the "
+                                         "particles have fewer than " + std::to_string(median + 1) +
+                                         " neighbours inside the kernel support (at least " + std::to_string(needed) +
+                                         " are needed in " + std::to_string(D) + "D)",
+                       {"increase 'smoothing_length_factor' of the geometry (1.2 to 1.5 is usual)"});
+  }
+  bool checked_ = false;
 };
 
 // ---- continuity (eq. 4) and velocity gradient ----
