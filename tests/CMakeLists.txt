@@ -21,5 +21,7 @@ add_subdirectory(deck)       # deck language, units, expressions, schemas, malfo
 add_subdirectory(framework)  # registry, module loader, scheduler, command line, docs
 add_subdirectory(kernels)    # SPH kernels: normalisation, gradients, support, table accuracy
 add_subdirectory(neighbours) # neighbour search against brute force, update() criterion
+add_subdirectory(geometry)   # lattices, holes, region groups
+add_subdirectory(paraview)   # a run's .pvd opened with pvbatch the way a user would (label: paraview)
 add_subdirectory(sdk)        # install + out-of-tree plugin
 add_subdirectory(fuzz)       # libFuzzer target for the deck parser

@@ -10,6 +10,10 @@ packages=(
   libmuparser-dev libeigen3-dev libvtk9-dev
   libgtest-dev libgmock-dev
   clang libclang-rt-14-dev                    # libFuzzer for the deck-parser fuzz test
+  paraview                                    # pvbatch, for the ParaView test (tests/paraview)
+  # Not python3-paraview: on Debian 12 it conflicts with python3-vtk9, which libvtk9-dev needs, so
+  # apt would remove libvtk9-dev. Without it pvbatch cannot run Python and the ParaView test is
+  # skipped; see tests/paraview/CMakeLists.txt for using an unpacked copy.
 )
 
 missing=()

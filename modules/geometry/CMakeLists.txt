@@ -1,1 +1,1 @@
-adaptsph_builtin_family(adaptsph_geometry SOURCES box.cpp)
+adaptsph_builtin_family(adaptsph_geometry SOURCES box.cpp region_group.cpp)
