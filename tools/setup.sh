@@ -11,9 +11,6 @@ packages=(
   libgtest-dev libgmock-dev
   clang libclang-rt-14-dev                    # libFuzzer for the deck-parser fuzz test
   paraview                                    # pvbatch, for the ParaView test (tests/paraview)
-  # Not python3-paraview: on Debian 12 it conflicts with python3-vtk9, which libvtk9-dev needs, so
-  # apt would remove libvtk9-dev. Without it pvbatch cannot run Python and the ParaView test is
-  # skipped; see tests/paraview/CMakeLists.txt for using an unpacked copy.
 )
 
 missing=()
@@ -31,7 +28,28 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# pvbatch needs ParaView's Python modules (python3-paraview), but on Debian 12 that package
+# conflicts with python3-vtk9, which libvtk9-dev needs. So the package is unpacked privately
+# (apt-get download + dpkg-deb -x, nothing installed) and only the ParaView test points at it.
+pv_python=""
+pv_dir=$(pwd)/.cache/python3-paraview
+if [ -d "$pv_dir/usr/lib/python3/dist-packages/paraview" ]; then
+  pv_python=$pv_dir/usr/lib/python3/dist-packages
+elif command -v pvbatch >/dev/null && command -v apt-get >/dev/null; then
+  echo "== unpacking python3-paraview into .cache/ for the ParaView test"
+  tmp=$(mktemp -d)
+  if (cd "$tmp" && apt-get download python3-paraview >/dev/null 2>&1) ||
+     { apt-get update -qq && (cd "$tmp" && apt-get download python3-paraview >/dev/null 2>&1); }; then
+    mkdir -p "$pv_dir" && dpkg-deb -x "$tmp"/python3-paraview_*.deb "$pv_dir"
+    pv_python=$pv_dir/usr/lib/python3/dist-packages
+  else
+    echo "   (could not download python3-paraview; the ParaView test will be skipped)"
+  fi
+  rm -rf "$tmp"
+fi
+
 jobs=$(nproc 2>/dev/null || echo 2)
 echo "== configuring and building in build/ ($jobs jobs)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DADAPTSPH_PARAVIEW_PYTHONPATH="$pv_python" >build-configure.log 2>&1 ||
+  { cat build-configure.log; exit 1; }
 cmake --build build -j "$jobs"

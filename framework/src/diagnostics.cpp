@@ -92,6 +92,7 @@ void Diagnostics::append(const Diagnostics& other) {
 }
 
 InputError::InputError(Diagnostics d) : std::runtime_error(d.format()), diagnostics_(std::move(d)) {}
+InputError::~InputError() = default;
 
 namespace {
 Diagnostics single(SourceLocation where, std::string message, std::vector<std::string> notes) {

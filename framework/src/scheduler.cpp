@@ -11,6 +11,8 @@
 
 namespace adaptsph {
 
+RunError::~RunError() = default;
+
 Simulation::Simulation(ProblemSettings settings, DeckVariables variables)
     : particles(settings.dimension), settings_(std::move(settings)), variables_(std::move(variables)) {}
 

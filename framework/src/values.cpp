@@ -9,6 +9,8 @@
 
 namespace adaptsph {
 
+ValueError::~ValueError() = default;
+
 namespace {
 
 bool blank(char c) { return c == ' ' || c == '\t'; }

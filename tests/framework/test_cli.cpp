@@ -133,3 +133,14 @@ TEST(Cli, DocsMatchTheCommittedReference) {
                                  "docs/modules.md";
   fs::remove_all(out.parent_path());
 }
+
+// An error a module raises while the run is set up is reported like any deck error, with exit 1:
+// the exception outlives the module library that threw it.
+TEST(Cli, ModuleErrorDuringSetupIsAnInputError) {
+  fs::path out = temp_dir("setup-error");
+  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+                " \"Outputs/particles/fields=velocity no_such_field\"");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("this scene has no particle field 'no_such_field'"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}

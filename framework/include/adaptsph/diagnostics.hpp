@@ -60,6 +60,9 @@ class ADAPTSPH_API InputError : public std::runtime_error {
  public:
   explicit InputError(Diagnostics d);
   InputError(SourceLocation where, std::string message, std::vector<std::string> notes = {});
+  // Out of line, so an InputError thrown by a module library is destroyed by framework code even
+  // after that library is unloaded.
+  ~InputError() override;
   const Diagnostics& diagnostics() const { return diagnostics_; }
 
  private:

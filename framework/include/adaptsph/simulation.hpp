@@ -28,6 +28,7 @@ struct ADAPTSPH_API ProblemSettings {
 class ADAPTSPH_API RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  ~RunError() override;  // out of line: see InputError
 };
 
 class ADAPTSPH_API Simulation {

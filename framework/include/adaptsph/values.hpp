@@ -25,6 +25,7 @@ class ADAPTSPH_API ValueError : public std::runtime_error {
  public:
   explicit ValueError(const std::string& what, int column = -1, std::vector<std::string> notes = {})
       : std::runtime_error(what), column(column), notes(std::move(notes)) {}
+  ~ValueError() override;  // out of line: see InputError
   int column;
   std::vector<std::string> notes;
 };
