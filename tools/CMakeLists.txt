@@ -7,4 +7,4 @@ file(RELATIVE_PATH bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(adaptsph PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}" INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS adaptsph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-add_subdirectory(benchmarks)  # micro-benchmarks (Google Benchmark), not run by ctest
+add_subdirectory(benchmarks)  # adaptsph-bench (installed) and micro-benchmarks (Google Benchmark); not run by ctest

@@ -1,0 +1,331 @@
+// The SPH force loop and the cost of the module boundary.
+//
+// Force loop: continuity (stage density) and momentum (stage acceleration) of the framework's SPH
+// scheme, one evaluation each, on a lattice of about 1e5 particles (2D: 316^2, 3D: 46^3; spacing
+// 1 mm, h = 1.2 spacing, Wendland C2, ~20 / ~75 neighbour candidates). The plan is built from deck
+// text (kernel, box, von Mises aluminium, artificial viscosity, a spin-plus-stretch velocity
+// field) and its stages are driven as run() does; dt = 0 while timing so the state stays put.
+// items_per_second is particles per second (one particle through the loop).
+//
+// Module boundary (ARCHITECTURE decision 4: modules are called once per stage over the whole
+// particle set): BM_Dispatch_Scheduler runs the 13 stages of one step through Scheduler::run_stage
+// over N trivial modules (a virtual run() that bumps a counter, plus the scheduler's timing), and
+// BM_Dispatch_Direct does the same work by direct calls; the difference per module call is the
+// boundary's cost. BM_Step_* do one whole step of the real modules, through the scheduler and
+// through a hard-wired sequence of run() calls, on the spinning-body deck's plate (800 particles)
+// and on the 2D lattice.
+//   bench_scheme --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <adaptsph/deck.hpp>
+#include <adaptsph/module_loader.hpp>
+#include <adaptsph/setup.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace adaptsph;
+
+namespace {
+
+/// A plan with its simulation set up as run() sets it up, forces evaluated once.
+struct Scene {
+  Registry registry;  // outlives the modules its libraries made
+  ModuleLoader loader{registry};
+  std::unique_ptr<Plan> plan;
+  std::unique_ptr<Simulation> sim;
+
+  Module& continuity() { return *plan->scheme.at(1); }
+  Module& momentum() { return *plan->scheme.at(2); }
+
+  void forces_through_scheduler() {
+    for (Stage s : {Stage::neighbour_search, Stage::density, Stage::equation_of_state, Stage::strength, Stage::damage,
+                    Stage::acceleration, Stage::contact})
+      plan->scheduler.run_stage(s, *sim);
+  }
+};
+
+std::string lattice_deck(int d, long long side, double spacing_mm, double artificial_stress) {
+  const double size = static_cast<double>(side) * spacing_mm;
+  std::string sz = std::to_string(size) + " mm";
+  std::string text = "W = " + sz + "\nomega = 2000 rad/s\nrate = 1e4 1/s\n";
+  text += "[Problem]\n dimension = " + std::to_string(d) + "\n end_time = 1 s\n[]\n";
+  text += "[Kernel]\n type = wendland_c2\n[]\n";
+  text += "[SPH]\n viscosity_alpha = 1\n viscosity_beta = 2\n artificial_stress = " + std::to_string(artificial_stress) +
+          "\n[]\n";
+  text += "[Geometry]\n [block]\n  type = box\n  origin = '" + std::string(d == 2 ? "0 0" : "0 0 0") + "'\n  size = '" +
+          (d == 2 ? sz + " " + sz : sz + " " + sz + " " + sz) + "'\n  spacing = " + std::to_string(spacing_mm) +
+          " mm\n  density = 2700 kg/m^3\n []\n[]\n";
+  text +=
+      "[Materials]\n [aluminium]\n  density = 2700 kg/m^3\n  youngs_modulus = 70 GPa\n  poisson_ratio = 0.33\n"
+      "  [EOS]\n   type = mie_gruneisen\n  []\n  [Strength]\n   type = von_mises\n   yield_stress = 300 MPa\n  []\n"
+      " []\n[]\n";
+  text += "[Conditions]\n [motion]\n  type = initial_velocity\n  velocity = '-omega * (y - W/2) - rate * (x - W/2), "
+          "omega * (x - W/2) + rate * (y - W/2)" +
+          std::string(d == 3 ? ", 0" : "") + "'\n []\n[]\n";
+  text += "[Integrator]\n type = leapfrog\n[]\n";
+  return text;
+}
+
+std::unique_ptr<Scene> make_scene(const Deck& deck) {
+  auto s = std::make_unique<Scene>();
+  s->plan = Plan::build(deck, s->registry, s->loader);
+  Plan& plan = *s->plan;
+  s->sim = std::make_unique<Simulation>(plan.settings, plan.variables);
+  Simulation& sim = *s->sim;
+  for (const auto& spec : plan.scheduler.fields()) sim.particles.add_field(spec);
+  sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
+  sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
+  for (auto& m : plan.modules) m.module->setup(sim);
+  for (auto& m : plan.scheme) m->setup(sim);
+  // One evaluation with a small step, so stresses and rates are not all zero; then dt = 0 keeps
+  // the state fixed while timing.
+  sim.dt = 1e-9;
+  s->forces_through_scheduler();
+  sim.dt = 0.0;
+  return s;
+}
+
+/// Cached: building 1e5 particles takes longer than a benchmark.
+Scene& lattice(int d, double artificial_stress = 0.0) {
+  static std::map<std::pair<int, double>, std::unique_ptr<Scene>> cache;
+  auto& s = cache[{d, artificial_stress}];
+  if (!s) {
+    const long long side = d == 2 ? 316 : 46;
+    s = make_scene(parse_deck_text(lattice_deck(d, side, 1.0, artificial_stress), "force-loop.deck"));
+  }
+  return *s;
+}
+
+/// The spinning-body verification deck (800 particles), without its history output.
+Scene& spinning_body() {
+  static std::unique_ptr<Scene> s;
+  if (!s) {
+    Deck deck = parse_deck_file(ADAPTSPH_SOURCE_DIR "/decks/verification/spinning-body.deck");
+    std::erase_if(deck.root.children, [](const DeckBlock& b) { return b.name == "Outputs"; });
+    s = make_scene(deck);
+  }
+  return *s;
+}
+
+void report(benchmark::State& state, const Scene& s) {
+  const auto n = static_cast<std::int64_t>(s.sim->particles.size());
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["particles"] = static_cast<double>(n);
+  state.counters["neighbours"] = static_cast<double>(s.sim->neighbours.pair_count()) / static_cast<double>(n);
+}
+
+// ---- the force loop ----
+
+void BM_Continuity(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  for (auto _ : state) s.continuity().run(Stage::density, *s.sim);
+  report(state, s);
+}
+
+void BM_Momentum(benchmark::State& state, int d, double artificial_stress) {
+  Scene& s = lattice(d, artificial_stress);
+  for (auto _ : state) s.momentum().run(Stage::acceleration, *s.sim);
+  report(state, s);
+}
+
+/// Continuity + momentum, one evaluation: the pair loops of one step.
+void BM_ForceLoop(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  for (auto _ : state) {
+    s.continuity().run(Stage::density, *s.sim);
+    s.momentum().run(Stage::acceleration, *s.sim);
+  }
+  report(state, s);
+}
+
+/// The whole force evaluation of a step (neighbour update, continuity, EOS, strength, momentum).
+void BM_Forces(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  for (auto _ : state) s.forces_through_scheduler();
+  report(state, s);
+}
+
+/// Momentum's CFL time step (a serial loop over the particles), called once per step.
+void BM_StableTimeStep(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  for (auto _ : state) benchmark::DoNotOptimize(s.momentum().stable_time_step(*s.sim));
+  report(state, s);
+}
+
+/// The per-particle std::pow(m / rho, 1 / D) of momentum's outer loop, alone (serial).
+void BM_SpacingPow(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  const Particles& p = s.sim->particles;
+  const double* m = p.field("mass").data.data();
+  const double* rho = p.field("density").data.data();
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) sum += std::pow(m[i] / rho[i], 1.0 / d);
+    benchmark::DoNotOptimize(sum);
+  }
+  report(state, s);
+}
+
+/// The per-particle eigen-decomposition momentum does when artificial stress is on (serial).
+template <int D>
+void BM_EigenSolve(benchmark::State& state) {
+  Scene& s = lattice(D);
+  const Particles& p = s.sim->particles;
+  const double* S = p.field("stress").data.data();
+  const double* pr = p.field("pressure").data.data();
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      Eigen::Matrix<double, D, D> m = Eigen::Matrix<double, D, D>::Identity() * -pr[i];
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) m(a, b) += S[i * D * D + a * D + b];
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> es(m);
+      sum += es.eigenvalues()(0) + es.eigenvectors()(0, 0);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  report(state, s);
+}
+
+/// The per-pair work of the artificial stress alone: std::pow(m_j / rho_j, 1 / D), two kernel
+/// values and std::pow(W / W(spacing), n) for every listed pair (serial).
+void BM_ArtificialStressPairPow(benchmark::State& state, int d) {
+  Scene& s = lattice(d);
+  const Particles& p = s.sim->particles;
+  const Kernel& kernel = *s.sim->kernel();
+  const NeighbourList& nl = s.sim->neighbours;
+  const double* m = p.field("mass").data.data();
+  const double* rho = p.field("density").data.data();
+  const double* h = p.field("h").data.data();
+  const double* x = p.field("position").data.data();
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double si = std::pow(m[i] / rho[i], 1.0 / d);
+      for (std::uint32_t j : nl.of(i)) {
+        double r2 = 0.0;
+        for (int a = 0; a < d; ++a) r2 += (x[i * d + a] - x[j * d + a]) * (x[i * d + a] - x[j * d + a]);
+        const double r = std::sqrt(r2), hij = 0.5 * (h[i] + h[j]);
+        if (kernel.gradient_over_r(r, hij) == 0.0) continue;
+        const double spacing = 0.5 * (si + std::pow(m[j] / rho[j], 1.0 / d));
+        sum += std::pow(kernel.value(r, hij) / kernel.value(spacing, hij), 4.0);
+      }
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  report(state, s);
+}
+
+// ---- the module boundary ----
+
+class Trivial : public Module {
+ public:
+  void run(Stage, Simulation&) override { benchmark::DoNotOptimize(++count); }
+  long long count = 0;
+};
+
+struct Direct {
+  void work() { benchmark::DoNotOptimize(++count); }
+  long long count = 0;
+};
+
+/// One step's worth of run_stage calls (all 13 stages) over N trivial modules, spread round-robin
+/// over the stages as the deck's modules would be.
+void BM_Dispatch_Scheduler(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<Trivial> modules(n);
+  Scheduler sched;
+  for (std::size_t k = 0; k < n; ++k) {
+    ModuleDeclaration d;
+    d.runs_at(kAllStages[k % std::size(kAllStages)]);
+    sched.add(modules[k], d, "trivial " + std::to_string(k));
+  }
+  Simulation sim(ProblemSettings{}, DeckVariables{});
+  for (auto _ : state)
+    for (Stage s : kAllStages) sched.run_stage(s, sim);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));  // module calls
+}
+
+void BM_Dispatch_Direct(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<Direct> modules(n);
+  for (auto _ : state)
+    for (std::size_t k = 0; k < n; ++k) modules[k].work();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+}
+
+/// One step of the real modules with dt = 0 (the state does not move), as run() drives it:
+/// 12 run_stage calls, each scanning the task list and timing every module it runs.
+void step_through_scheduler(Scene& s) {
+  Scheduler& sched = s.plan->scheduler;
+  Simulation& sim = *s.sim;
+  sched.run_stage(Stage::predict, sim);
+  s.forces_through_scheduler();
+  for (Stage st : {Stage::integration, Stage::refinement, Stage::coarsening, Stage::diagnostics, Stage::output})
+    sched.run_stage(st, sim);
+}
+
+/// The same step hard-wired: each module's run() called directly in stage order, no scheduler.
+struct HardWired {
+  std::vector<std::pair<Stage, Module*>> calls;
+  explicit HardWired(Scene& s) {
+    std::vector<std::pair<Stage, Module*>> all;
+    for (auto& m : s.plan->modules)
+      for (const auto& use : m.declaration.stages()) all.push_back({use.stage, m.module.get()});
+    for (auto& m : s.plan->scheme) {
+      ModuleDeclaration d;
+      m->declare(d);
+      for (const auto& use : d.stages()) all.push_back({use.stage, m.get()});
+    }
+    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    calls = std::move(all);
+  }
+  void step(Simulation& sim) const {
+    for (const auto& [stage, m] : calls) m->run(stage, sim);
+  }
+};
+
+void BM_Step_Scheduler(benchmark::State& state, Scene& (*scene)()) {
+  Scene& s = scene();
+  for (auto _ : state) step_through_scheduler(s);
+  report(state, s);
+}
+
+void BM_Step_HardWired(benchmark::State& state, Scene& (*scene)()) {
+  Scene& s = scene();
+  HardWired h(s);
+  for (auto _ : state) h.step(*s.sim);
+  report(state, s);
+}
+
+Scene& lattice_2d() { return lattice(2); }
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Continuity, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Momentum, 2D, 2, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ForceLoop, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Forces, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Momentum, 2D_artificial_stress, 2, 0.3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_EigenSolve, 2)->Name("BM_EigenSolve/2D")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ArtificialStressPairPow, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_StableTimeStep, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_SpacingPow, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Continuity, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Momentum, 3D, 3, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ForceLoop, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_StableTimeStep, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Dispatch_Scheduler)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Dispatch_Direct)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_Step_Scheduler, spinning_body, spinning_body)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Step_HardWired, spinning_body, spinning_body)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Step_Scheduler, 2D, lattice_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Step_HardWired, 2D, lattice_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
