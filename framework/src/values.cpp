@@ -47,6 +47,10 @@ std::string expression_name(const std::string& name) {
 // the length; a megabyte-long value made `adaptsph check` hang. No real value comes near this.
 constexpr std::size_t kMaxValueLength = 10000;
 
+// "${name}" in an expression: a name no unit or function can be, so '${L} ${W}' is two variables
+// even though W is also the watt.
+std::string reference_name(const std::string& name) { return "__ref_" + expression_name(name); }
+
 // "${name}" -> name (numeric variables become expression variables), or the text of `vars`.
 std::string substitute(const std::string& text, const DeckVariables& vars, bool numeric_context) {
   if (text.size() > kMaxValueLength)
@@ -63,7 +67,7 @@ std::string substitute(const std::string& text, const DeckVariables& vars, bool 
         throw ValueError("'${" + name + "}' names no deck variable", static_cast<int>(i),
                          {vars.names().empty() ? "the deck defines no variables"
                                                : suggestion_note(name, vars.names(), "variables")});
-      out += numeric_context && v->numeric ? expression_name(name) : v->text;
+      out += numeric_context && v->numeric ? reference_name(name) : v->text;
       i = close + 1;
       if (out.size() > kMaxValueLength)  // references may expand a short value
         throw ValueError("the value is longer than " + std::to_string(kMaxValueLength) + " characters once its ${...} are expanded");
@@ -91,7 +95,10 @@ struct Evaluator {
 
   void setup(const DeckVariables& vars, bool with_coordinates, const std::string& expr) {
     for (const auto& v : vars.all())
-      if (v.numeric) bind(expression_name(v.name), v.quantity.value, v.quantity.dimension);
+      if (v.numeric) {
+        bind(expression_name(v.name), v.quantity.value, v.quantity.dimension);
+        bind(reference_name(v.name), v.quantity.value, v.quantity.dimension);
+      }
     if (with_coordinates) {
       // Probe point for dimension inference; the values are arbitrary but generic.
       bind("x", 0.3117, dim::length);
@@ -140,8 +147,26 @@ struct Evaluator {
   }
 };
 
-ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::string>& names) {
-  std::vector<std::string> notes;
+// Shows "${L}" again where the expression says "__ref_L".
+std::string readable(const std::string& expr) {
+  std::string out;
+  for (std::size_t i = 0; i < expr.size();) {
+    if (expr.compare(i, 6, "__ref_") == 0) {
+      std::size_t j = i + 6;
+      while (j < expr.size() && (std::isalnum(static_cast<unsigned char>(expr[j])) || expr[j] == '_')) ++j;
+      out += "${" + expr.substr(i + 6, j - i - 6) + "}";
+      i = j;
+    } else {
+      out += expr[i++];
+    }
+  }
+  return out;
+}
+
+ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::string>& all_names) {
+  std::vector<std::string> notes, names;
+  for (const auto& n : all_names)
+    if (n.rfind("__ref_", 0) != 0) names.push_back(n);
   if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
     std::string tok = e.GetToken();
     std::string near = nearest(tok, names);
@@ -149,7 +174,7 @@ ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::st
                     (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
   }
   std::string msg = e.GetMsg();
-  return ValueError("cannot evaluate '" + e.GetExpr() + "': " + msg, static_cast<int>(e.GetPos()), notes);
+  return ValueError("cannot evaluate '" + readable(e.GetExpr()) + "': " + msg, static_cast<int>(e.GetPos()), notes);
 }
 
 // Splits "expr unit" into its parts; the unit part may be empty.
@@ -225,7 +250,7 @@ Quantity evaluate_component(const std::string& text, const DeckVariables& vars) 
   }
   if (s.unit) {
     if (q.dimension_known && !q.dimension.dimensionless())
-      throw ValueError("'" + s.expr + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
+      throw ValueError("'" + readable(s.expr) + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
                        "' would multiply it");
     q.value = q.value * s.unit->factor + s.unit->offset;
     q.dimension = s.unit->dimension;
@@ -406,7 +431,7 @@ Expression::Expression(const std::string& text, const DeckVariables& vars) : imp
     impl_->build();
     Quantity q = impl_->ev.infer();
     if (s.unit && q.dimension_known && !q.dimension.dimensionless())
-      throw ValueError("'" + s.expr + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
+      throw ValueError("'" + readable(s.expr) + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
                        "' would multiply it");
   } catch (const mu::ParserError& e) {
     throw from_parser_error(e, impl_->ev.names);

@@ -478,3 +478,25 @@ TEST(DeckValues, HostileValuesAreRejectedQuickly) {
 }
 
 }  // namespace
+
+// Variables named like unit symbols (W is also the watt, g the gram) are still variables when
+// referenced as ${W}, also in whitespace-separated vectors.
+TEST(DeckValues, ReferencesToVariablesNamedLikeUnits) {
+  DeckVariables vars = variables("L = 50 mm\nW = 10 mm\ng = 9.81 m/s^2\n");
+  std::vector<Quantity> v = evaluate_vector("${L} ${W} ${W}", vars);
+  ASSERT_EQ(v.size(), 3u);
+  expect_rel(v[0].value, 0.05);
+  expect_rel(v[1].value, 0.01);
+  EXPECT_EQ(v[2].dimension, Dimension({1, 0, 0, 0}));
+  expect_quantity("2 * ${W}", 0.02, Dimension{1, 0, 0, 0}, vars);
+  std::vector<Quantity> a = evaluate_vector("0 -${g}", vars);
+  ASSERT_EQ(a.size(), 2u);
+  expect_rel(a[1].value, -9.81);
+  // Error messages show the reference as written, not its internal name.
+  std::string err = scalar_error("${W} + 1 s", vars);
+  EXPECT_NE(err.find("different dimensions"), std::string::npos) << err;
+  EXPECT_EQ(err.find("__ref_"), std::string::npos) << err;
+  std::string bad = scalar_error("${W} * nope", vars);
+  EXPECT_EQ(bad.find("__ref_"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("${W}"), std::string::npos) << bad;
+}
