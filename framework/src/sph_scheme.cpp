@@ -228,7 +228,9 @@ class Momentum : public Module {
     const double* h = p.field("h").data.data();
     const double* c = p.field("sound_speed").data.data();
     double dt = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t n = p.size();
+#pragma omp parallel for reduction(min : dt) if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
       double v2 = 0, a2 = 0;
       for (int k = 0; k < D; ++k) {
         v2 += v[i * D + k] * v[i * D + k];
@@ -264,6 +266,7 @@ class Momentum : public Module {
     // sigma_i / rho_i^2 and the artificial stress R_i per particle, once.
     sigma_.assign(n * D * D, 0.0);
     artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
+    spacing_.assign(eps_ > 0 ? n : 0, 0.0);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Matrix<double, D, D> s = Eigen::Matrix<double, D, D>::Identity() * -pr[i];  // eq. 5
@@ -279,6 +282,7 @@ class Momentum : public Module {
         }
       energy[i] += dt * power / rho[i];
       if (eps_ > 0) {
+        spacing_[i] = std::pow(m[i] / rho[i], 1.0 / D);  // the particle spacing dp of f = W(r) / W(dp)
         // Gray, Monaghan & Swift (2001): repulsion against tensile principal stresses only.
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> es(s);
         Eigen::Matrix<double, D, 1> r = es.eigenvalues();
@@ -292,7 +296,6 @@ class Momentum : public Module {
 #pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       double ai[D] = {};
-      const double spacing_i = std::pow(m[i] / rho[i], 1.0 / D);
       for (std::uint32_t j : nl.of(i)) {
         double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
         for (int a = 0; a < D; ++a) {
@@ -313,8 +316,8 @@ class Momentum : public Module {
         }
         double fn = 0.0;
         if (eps_ > 0) {
-          const double spacing = 0.5 * (spacing_i + std::pow(m[j] / rho[j], 1.0 / D));
-          fn = std::pow(kernel.value(r, hij) / kernel.value(spacing, hij), n_);
+          const double f = kernel.value(r, hij) / kernel.value(0.5 * (spacing_[i] + spacing_[j]), hij);
+          fn = n_ == 4.0 ? (f * f) * (f * f) : std::pow(f, n_);
         }
         for (int a = 0; a < D; ++a) {
           double t = 0.0;
@@ -333,7 +336,7 @@ class Momentum : public Module {
 
   double cfl_, alpha_, beta_, eps_, n_;
   bool deviatoric_;
-  std::vector<double> sigma_, artificial_;
+  std::vector<double> sigma_, artificial_, spacing_;
 };
 
 }  // namespace
