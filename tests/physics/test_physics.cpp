@@ -1,0 +1,231 @@
+// Verification against analytic references (issue 3, item 9). Each test runs a deck from
+// decks/verification/ through the adaptsph executable, the way a user does (`adaptsph run DECK
+// Problem/output_directory=... [resolution overrides]`), reads what the run wrote (history CSV,
+// VTK .vtp files) and compares it with the analytic value; the tolerance and the assumptions are
+// stated in each test.
+#include <gtest/gtest.h>
+
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kDecks = std::string(ADAPTSPH_SOURCE_DIR) + "/decks/verification/";
+
+struct RunResult {
+  int status = -1;
+  std::string log;
+  fs::path out;
+  double seconds = 0;
+};
+
+/// adaptsph run DECK Problem/output_directory=<temp> ARGS, as a user runs it.
+RunResult run_deck(const std::string& deck, const std::string& tag, const std::string& args = "") {
+  RunResult r;
+  r.out = fs::temp_directory_path() / ("adaptsph-physics-" + std::to_string(::getpid()) + "-" + tag);
+  fs::remove_all(r.out);
+  std::string cmd = std::string(ADAPTSPH_EXE) + " run " + kDecks + deck + " Problem/output_directory=" +
+                    r.out.string() + " " + args + " 2>&1";
+  auto t0 = std::chrono::steady_clock::now();
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.log.append(buf.data(), n);
+  int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[ run      ] %s %s: %.1f s\n", deck.c_str(), args.c_str(), r.seconds);
+  return r;
+}
+
+/// A CSV file with a header line: columns by name.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> column(const std::string& name) const {
+    auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << "no column " << name;
+    std::vector<double> c;
+    if (it == names.end()) return c;
+    const std::size_t k = it - names.begin();
+    for (const auto& r : rows) c.push_back(r.at(k));
+    return c;
+  }
+};
+
+Table read_csv(const fs::path& path) {
+  Table t;
+  std::ifstream in(path);
+  std::string line, cell;
+  if (!std::getline(in, line)) return t;
+  std::stringstream hs(line);
+  while (std::getline(hs, cell, ',')) t.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> row;
+    while (std::getline(ls, cell, ',')) row.push_back(std::stod(cell));
+    if (row.size() == t.names.size()) t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+/// The (time, file) entries of a .pvd collection.
+std::vector<std::pair<double, std::string>> pvd_entries(const fs::path& pvd) {
+  std::ifstream in(pvd);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::vector<std::pair<double, std::string>> e;
+  const std::regex ds(R"re(timestep="([^"]+)"[^>]*file="([^"]+)")re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), ds); it != std::sregex_iterator(); ++it)
+    e.emplace_back(std::stod((*it)[1]), (*it)[2]);
+  return e;
+}
+
+/// Least-squares slope of y(x).
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+// ---- a. elastic wave front speed ----
+
+namespace {
+
+/// Position of the step front on the line y = y0 in one .vtp file: the frontmost point where the
+/// x velocity, averaged over the particle rows within one spacing of the line, rises through
+/// `level`, interpolated linearly between particle columns.
+double front_position(const fs::path& vtp, double y0, double dx, double level) {
+  auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  reader->SetFileName(vtp.c_str());
+  reader->Update();
+  vtkPolyData* data = reader->GetOutput();
+  vtkDataArray* v = data->GetPointData()->GetArray("velocity");
+  if (!v || data->GetNumberOfPoints() == 0) {
+    ADD_FAILURE() << vtp << " has no velocity";
+    return NAN;
+  }
+  std::map<long, std::pair<double, int>> columns;  // column index -> (sum of v_x, count)
+  std::map<long, double> column_x;
+  for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i) {
+    double x[3];
+    data->GetPoint(i, x);
+    if (std::fabs(x[1] - y0) > dx) continue;
+    long c = std::lround(x[0] / dx - 0.5);
+    columns[c].first += v->GetComponent(i, 0);
+    columns[c].second += 1;
+    column_x[c] += x[0];
+  }
+  std::vector<double> xs, vs;
+  for (const auto& [c, s] : columns) {
+    xs.push_back(column_x[c] / s.second);
+    vs.push_back(s.first / s.second);
+  }
+  for (std::size_t k = vs.size() - 1; k > 0; --k)
+    if (vs[k - 1] >= level && vs[k] < level)
+      return xs[k - 1] + (level - vs[k - 1]) * (xs[k] - xs[k - 1]) / (vs[k] - vs[k - 1]);
+  ADD_FAILURE() << "no front in " << vtp;
+  return NAN;
+}
+
+/// Front speed: least-squares slope of the front position over the output times t >= t_from.
+double front_speed(const fs::path& out, double y0, double dx, double level, double t_from) {
+  std::vector<double> t, x;
+  for (const auto& [time, file] : pvd_entries(out / "particles.pvd")) {
+    if (time < t_from) continue;
+    t.push_back(time);
+    x.push_back(front_position(out / file, y0, dx, level));
+  }
+  EXPECT_GE(t.size(), 4u);
+  return slope(t, x);
+}
+
+}  // namespace
+
+// A plane step in uniaxial strain travels at the P-wave speed c_p = sqrt((K + 4G/3) / rho0); the
+// particle velocity behind it is the piston's v0, so the front is where v_x = v0 / 2. Assumptions
+// (see the deck): on the centre line of the 60 mm wide block the waves from the corners of the pushed
+// end stay > 10 mm behind the front up to t = 8 us, so the front is in uniaxial strain; it is
+// fitted over t = 3..8 us, after it has formed. Tolerance 3 % at both resolutions, and the finer one
+// must be at least as close. What is left is understood: the kernel gradient's first moment on the
+// lattice (0.9906 for wendland_c4, h = 1.5 dx: c -0.5 %) and the dispersion of the discrete scheme,
+// which makes the half-amplitude point of the step lag by ~ (h^2 c t)^(1/3) (speed -0.6 % at
+// dx = 0.5 mm, -0.4 % at 0.25 mm).
+TEST(PWave, FrontTravelsAtTheUniaxialStrainWaveSpeed) {
+  const double E = 200e9, nu = 0.3, rho0 = 7800, H = 60e-3, v0 = 1.0;
+  const double c_p = std::sqrt(E * (1 - nu) / (rho0 * (1 + nu) * (1 - 2 * nu)));  // 5875 m/s
+  std::vector<double> error;
+  for (double dx : {0.5e-3, 0.25e-3}) {
+    std::string tag = "pwave-" + std::to_string(std::lround(dx * 1e6)) + "um";
+    RunResult r = run_deck("elastic-wave.deck", tag, "dx=" + std::to_string(dx * 1e3) + "mm");
+    ASSERT_EQ(r.status, 0) << r.log;
+    const double c = front_speed(r.out, H / 2, dx, 0.5 * v0, 3e-6);
+    error.push_back(c / c_p - 1);
+    std::printf("[ p-wave   ] dx = %.2f mm: front speed %.1f m/s, c_p = %.1f m/s (%+.2f %%)\n", dx * 1e3, c, c_p,
+                100 * error.back());
+    EXPECT_NEAR(c / c_p, 1.0, 0.03) << "dx = " << dx;
+    fs::remove_all(r.out);
+  }
+  EXPECT_LE(std::fabs(error[1]), std::fabs(error[0])) << "the finer resolution is not closer to c_p";
+}
+
+// ---- d. conservation in a free spinning and translating body ----
+
+// No external force: linear momentum is conserved to round-off (pair forces are equal and opposite);
+// angular momentum to 1e-10 relative (the deviatoric pair forces are not exactly central, but the
+// body barely strains in rigid motion: the corrected velocity gradient is exact for it). Energy:
+// kinetic + internal (sum m e, e from sigma : L / rho) changes only by the leapfrog's time
+// discretisation and by the mismatch between the corrected velocity gradient in the stress power and
+// the uncorrected kernel gradient in the momentum equation; measured 1.4e-10 of the initial kinetic
+// energy over 1000 steps, tolerance 1e-8.
+TEST(SpinningBody, ConservesMomentumAngularMomentumAndEnergyOver1000Steps) {
+  RunResult r = run_deck("spinning-body.deck", "spin", "Problem/max_steps=1000");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table h = read_csv(r.out / "history.csv");
+  ASSERT_GT(h.rows.size(), 2u);
+  std::vector<double> step = h.column("step"), px = h.column("momentum_x"), py = h.column("momentum_y"),
+                      lz = h.column("angular_momentum_z"), ke = h.column("kinetic_energy"),
+                      ie = h.column("internal_energy");
+  EXPECT_EQ(step.back(), 1000);
+  const double p0 = std::hypot(px[0], py[0]);
+  double dp = 0, dl = 0, de = 0;
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    dp = std::max(dp, std::hypot(px[i] - px[0], py[i] - py[0]) / p0);
+    dl = std::max(dl, std::fabs(lz[i] - lz[0]) / std::fabs(lz[0]));
+    de = std::max(de, std::fabs(ke[i] + ie[i] - ke[0] - ie[0]) / ke[0]);
+  }
+  std::printf("[ spin     ] max relative change over 1000 steps: momentum %.2e, angular momentum %.2e, "
+              "energy %.2e\n", dp, dl, de);
+  EXPECT_LT(dp, 1e-10);
+  EXPECT_LT(dl, 1e-10);
+  EXPECT_LT(de, 1e-8);
+  fs::remove_all(r.out);
+}
