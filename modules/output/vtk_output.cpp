@@ -1,4 +1,4 @@
-// output/vtk: one VTK XML PolyData file (.vtp, binary, zlib-compressed) per output time and a
+// output/vtk: one VTK XML PolyData file (.vtp, base64 binary, zlib-compressed) per output time and a
 // ParaView collection (.pvd) rewritten after every write, so a run that stops early stays viewable.
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
@@ -125,8 +125,10 @@ class VtkOutput : public Module {
     vtkNew<vtkXMLPolyDataWriter> writer;
     writer->SetFileName(file.c_str());
     writer->SetInputData(poly);
-    writer->SetDataModeToAppended();
-    writer->EncodeAppendedDataOff();
+    // Binary (base64) inline data, zlib-compressed. Not raw appended data: with Debian 12's
+    // patched expat (2.5.0-1+deb12u5 and later), ParaView 5.11 and VTK 9.1 readers fail to parse
+    // files whose raw binary section follows the XML ("not well-formed (invalid token)").
+    writer->SetDataModeToBinary();
     writer->SetCompressorTypeToZLib();
     if (writer->Write() != 1) throw RunError("output/vtk: cannot write " + file.string());
     frames_.emplace_back(sim.time, file.filename().string());
@@ -167,7 +169,7 @@ namespace {
 void register_output(Registrar& r) {
   register_history(r);
   Schema s("output", "vtk",
-           "Particles as VTK XML PolyData (.vtp, binary, zlib) per output time, with a .pvd collection for ParaView.");
+           "Particles as VTK XML PolyData (.vtp, base64 binary, zlib) per output time, with a .pvd collection for ParaView.");
   s.real("interval", dim::time, "simulated time between files; 0 writes every step").optional("0").at_least(0);
   s.names("fields", "particle fields to write; fields the scene lacks are skipped when not named explicitly")
       .optional(kDefaultFields);
