@@ -1,4 +1,4 @@
-// Verification against analytic references (issue 3, item 9). Each test runs a deck from
+// Verification against analytic references. Each test runs a deck from
 // decks/verification/ through the adaptsph executable, the way a user does (`adaptsph run DECK
 // Problem/output_directory=... [resolution overrides]`), reads what the run wrote (history CSV,
 // VTK .vtp files) and compares it with the analytic value; the tolerance and the assumptions are
