@@ -23,7 +23,8 @@ class Strength : public Module {
   void declare(ModuleDeclaration& d) const override {
     std::vector<std::string> writes = {"stress", "von_mises"};
     if (plastic_) writes.push_back("plastic_strain");
-    d.runs_at(Stage::strength).reads({"velocity_gradient", "stress"}).writes(writes);
+    writes.push_back("sound_speed");
+    d.runs_at(Stage::strength).reads({"velocity_gradient", "stress", "density", "sound_speed"}).writes(writes);
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
 
@@ -43,6 +44,8 @@ class Strength : public Module {
     double* S = p.field("stress").data.data();
     double* vm = p.field("von_mises").data.data();
     double* ep = plastic_ ? p.field("plastic_strain").data.data() : nullptr;
+    const double* rho = p.field("density").data.data();
+    double* c = p.field("sound_speed").data.data();
     const double dt = sim.dt, G = shear_;
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
@@ -83,6 +86,9 @@ class Strength : public Module {
         mises = yield_;
       }
       vm[i] = mises;
+      // Shear stiffness makes longitudinal waves faster than the bulk sound speed of the EOS:
+      // c_p^2 = (K + 4G/3) / rho. The time step and the artificial viscosity need the fastest speed.
+      c[i] = std::sqrt(c[i] * c[i] + 4.0 * G / (3.0 * rho[i]));
     }
   }
 
