@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 namespace adaptsph {
 namespace {
@@ -16,11 +17,14 @@ class History : public Module {
   explicit History(const ModuleArgs& a)
       : interval_(a.params.real("interval")),
         every_(a.params.integer("every")),
-        file_(a.params.has("file") ? a.params.string("file") : a.block_name + ".csv") {}
+        file_(a.params.has("file") ? a.params.string("file") : a.block_name + ".csv"),
+        reduction_text_(a.params.names("reductions")),
+        reductions_where_(a.params.where("reductions")) {}
 
   void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::diagnostics); }
 
   void setup(Simulation& sim) override {
+    for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text, sim.particles));
     path_ = sim.output_directory() / file_;
     out_.open(path_);
     if (!out_) throw RunError("output/history: cannot write " + path_.string());
@@ -85,6 +89,7 @@ class History : public Module {
         monitors_.push_back(name);
         out_ << ',' << name;
       }
+      for (const auto& r : reductions_) out_ << ',' << r.text;
       out_ << '\n';
       header_written_ = true;
     }
@@ -108,6 +113,7 @@ class History : public Module {
       auto it = sim.monitors.find(name);
       put(it == sim.monitors.end() ? 0.0 : it->second);
     }
+    for (const auto& r : reductions_) put(reduce(r, p));
     out_ << '\n';
     out_.flush();  // a run that stops early keeps every row written
     last_step_ = sim.step;
@@ -122,6 +128,71 @@ class History : public Module {
   bool header_written_ = false;
   long long last_step_ = -1;
   std::vector<std::string> monitors_;
+
+  // A user-defined reduction over a particle group: "op:field:group", op one of sum, mean, min,
+  // max; the field a scalar, or a component such as velocity_x or stress_xy.
+  struct Reduction {
+    std::string text, op, field;
+    int component = 0;
+    int group = -1;
+  };
+  std::vector<std::string> reduction_text_;
+  SourceLocation reductions_where_;
+  std::vector<Reduction> reductions_;
+
+  Reduction parse_reduction(const std::string& text, const Particles& p) const {
+    auto fail = [&](const std::string& why, std::vector<std::string> notes = {}) {
+      return InputError(reductions_where_, "[Outputs] 'reductions': '" + text + "': " + why, std::move(notes));
+    };
+    std::size_t a = text.find(':'), b = text.find(':', a == std::string::npos ? a : a + 1);
+    if (a == std::string::npos || b == std::string::npos)
+      throw fail("write op:field:group, e.g. mean:velocity_x:grip");
+    Reduction r{text, text.substr(0, a), text.substr(a + 1, b - a - 1), 0, -1};
+    const std::vector<std::string> ops = {"sum", "mean", "min", "max"};
+    if (std::find(ops.begin(), ops.end(), r.op) == ops.end())
+      throw fail("unknown operation '" + r.op + "'", {suggestion_note(r.op, ops, "operations")});
+    std::string group = text.substr(b + 1);
+    r.group = p.find_group(group);
+    if (r.group < 0) throw fail("there is no particle group '" + group + "'", {suggestion_note(group, p.group_names(), "groups")});
+    if (!p.has_field(r.field)) {
+      // A component: the suffix names the axes ("velocity_x", "stress_xy").
+      std::size_t u = r.field.rfind('_');
+      std::string base = u == std::string::npos ? "" : r.field.substr(0, u), axes = u == std::string::npos ? "" : r.field.substr(u + 1);
+      const int D = p.dimension();
+      auto axis = [&](char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' && D == 3 ? 2 : -1; };
+      bool ok = !base.empty() && p.has_field(base);
+      if (ok && p.field(base).spec.kind == FieldKind::vector && axes.size() == 1 && axis(axes[0]) >= 0)
+        r.component = axis(axes[0]);
+      else if (ok && p.field(base).spec.kind == FieldKind::tensor && axes.size() == 2 && axis(axes[0]) >= 0 &&
+               axis(axes[1]) >= 0)
+        r.component = axis(axes[0]) * D + axis(axes[1]);
+      else
+        throw fail("this scene has no particle field or component '" + r.field + "'",
+                   {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
+      r.field = base;
+    } else if (p.field(r.field).components != 1) {
+      throw fail("'" + r.field + "' has several components; name one, e.g. " + r.field + "_x");
+    }
+    return r;
+  }
+
+  static double reduce(const Reduction& r, const Particles& p) {
+    const FieldArray& f = p.field(r.field);
+    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.group[i] != r.group) continue;
+      double v = f.at(i)[r.component];
+      sum += v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      ++count;
+    }
+    if (count == 0) return 0.0;
+    if (r.op == "sum") return sum;
+    if (r.op == "mean") return sum / static_cast<double>(count);
+    return r.op == "min" ? lo : hi;
+  }
 };
 
 }  // namespace
@@ -134,6 +205,10 @@ void register_history(Registrar& r) {
   s.real("interval", dim::time, "simulated time between rows; 0 writes every step").optional("0").at_least(0);
   s.integer("every", "write at most every this many steps").optional("1").at_least(1);
   s.string("file", "file name in the output directory (default: <block name>.csv)").optional();
+  s.names("reductions",
+          "extra columns reduced over a particle group, each op:field:group with op sum, mean, min or max and "
+          "a scalar field or a component, e.g. 'mean:velocity_x:grip max:von_mises:specimen'")
+      .optional("");
   r.add<History>(std::move(s));
 }
 

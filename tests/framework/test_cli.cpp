@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
@@ -143,4 +144,69 @@ TEST(Cli, ModuleErrorDuringSetupIsAnInputError) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("this scene has no particle field 'no_such_field'"), std::string::npos) << r.output;
   fs::remove_all(out);
+}
+
+// output/history with user-defined reductions over a group, checked against the ballistic
+// solution (leapfrog is exact for uniform gravity): mean v_y = v0 - g t.
+TEST(Cli, HistoryReductionsOverAGroup) {
+  fs::path dir = temp_dir("reductions");
+  std::ofstream(dir / "r.deck") << R"(
+[Problem]
+  dimension = 2
+  end_time = 0.1 s
+[]
+[Geometry]
+  [block]
+    type = box
+    origin = '0 0'
+    size = '4 mm 2 mm'
+    spacing = 1 mm
+    density = 1000 kg/m^3
+  []
+[]
+[Conditions]
+  [throw]
+    type = initial_velocity
+    velocity = '0, 2'
+  []
+  [gravity]
+    type = gravity
+    acceleration = '0 -9.81 m/s^2'
+  []
+[]
+[Integrator]
+  type = leapfrog
+  dt = 1 ms
+[]
+[Outputs]
+  [history]
+    type = history
+    interval = 50 ms
+    reductions = 'mean:velocity_y:block sum:mass:block min:position_x:block'
+  []
+[]
+)";
+  Result r = sh("run " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(dir / "out" / "history.csv");
+  std::string header, line, last;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",mean:velocity_y:block,sum:mass:block,min:position_x:block"), std::string::npos) << header;
+  while (std::getline(in, line)) last = line;
+  std::vector<double> cols;
+  std::stringstream ss(last);
+  for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
+  ASSERT_GE(cols.size(), 3u);
+  const std::size_t n = cols.size();
+  EXPECT_NEAR(cols[0], 0.1, 1e-12);
+  EXPECT_NEAR(cols[n - 3], 2.0 - 9.81 * 0.1, 1e-12);
+  EXPECT_NEAR(cols[n - 2], 8 * 1000 * 1e-6, 1e-15);
+  EXPECT_NEAR(cols[n - 1], 0.0005, 1e-15);
+  Result bad = sh("check " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string());
+  EXPECT_EQ(bad.status, 0) << bad.output;
+  Result wrong = sh("run " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string() +
+                    " Outputs/history/reductions=avg:velocity_y:block");
+  EXPECT_EQ(wrong.status, 1) << wrong.output;
+  EXPECT_NE(wrong.output.find("unknown operation 'avg'"), std::string::npos) << wrong.output;
+  fs::remove_all(dir);
 }
