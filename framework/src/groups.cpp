@@ -35,14 +35,9 @@ ParticleSelection::ParticleSelection(const Params& params)
 void ParticleSelection::resolve(const Particles& p) {
   groups_.resolve(p, where_);
   ids_.clear();
-  const FieldArray& x = p.field("position");
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!groups_.contains(p.group[i])) continue;
-    if (region_) {
-      std::array<double, 3> pos{0.0, 0.0, 0.0};
-      for (int d = 0; d < p.dimension(); ++d) pos[d] = x.at(i)[d];
-      if ((*region_)(pos, 0.0) == 0.0) continue;
-    }
+    if (region_ && (*region_)(p.point(i), 0.0) == 0.0) continue;
     ids_.insert(p.id[i]);
   }
   indexed_size_ = static_cast<std::size_t>(-1);

@@ -63,6 +63,13 @@ std::vector<std::string> Particles::field_names() const {
   return out;
 }
 
+std::array<double, 3> Particles::point(std::size_t i) const {
+  std::array<double, 3> q{0.0, 0.0, 0.0};
+  const double* x = field("position").at(i);
+  for (int d = 0; d < dimension_; ++d) q[d] = x[d];
+  return q;
+}
+
 std::size_t Particles::append(std::size_t n) {
   std::size_t first = size();
   for (std::size_t i = 0; i < n; ++i) {

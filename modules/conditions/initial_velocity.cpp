@@ -17,14 +17,11 @@ class InitialVelocity : public Module {
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;
     groups_.resolve(p, where_);
-    FieldArray& x = p.field("position");
     FieldArray& v = p.field("velocity");
     const int dim = p.dimension();
     for (std::size_t i = 0; i < p.size(); ++i) {  // serial: expressions are not thread-safe
       if (!groups_.contains(p.group[i])) continue;
-      std::array<double, 3> pos{0.0, 0.0, 0.0};
-      for (int d = 0; d < dim; ++d) pos[d] = x.at(i)[d];
-      auto val = v_(pos, sim.time);
+      auto val = v_(p.point(i), sim.time);
       for (int d = 0; d < dim; ++d) v.at(i)[d] = val[d];
     }
   }

@@ -42,17 +42,12 @@ class ImposedMotion : public Module {
  private:
   void impose(Simulation& sim, double t) {
     Particles& p = sim.particles;
-    FieldArray& x = p.field("position");
     FieldArray& v = p.field("velocity");
     FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
     const int dim = p.dimension();
     for (std::size_t i : selection_.indices(p)) {
       std::array<double, 3> vel{0.0, 0.0, 0.0};
-      if (!velocity_.components.empty()) {
-        std::array<double, 3> pos{0.0, 0.0, 0.0};
-        for (int d = 0; d < dim; ++d) pos[d] = x.at(i)[d];
-        vel = velocity_(pos, t);
-      }
+      if (!velocity_.components.empty()) vel = velocity_(p.point(i), t);
       for (int d = 0; d < dim; ++d) {
         v.at(i)[d] = vel[d];
         if (a) a->at(i)[d] = 0.0;

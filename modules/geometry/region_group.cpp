@@ -51,13 +51,10 @@ class RegionGroup : public Module {
       throw InputError(out);
     }
     const int group = p.group_index(name_);
-    const FieldArray& x = p.field("position");
     std::size_t moved = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!from.contains(p.group[i])) continue;
-      std::array<double, 3> q{0.0, 0.0, 0.0};
-      for (int d = 0; d < p.dimension(); ++d) q[d] = x.at(i)[d];
-      double r = region_(q, 0.0);
+      double r = region_(p.point(i), 0.0);
       if (!std::isfinite(r))
         throw InputError(region_where_, "[" + path_ + "] 'region' is not a finite number at particle id " +
                                             std::to_string(p.id[i]));

@@ -2,6 +2,7 @@
 // Particle storage, structure of arrays. Only the fields some module declares are allocated.
 #include <adaptsph/export.hpp>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -44,6 +45,8 @@ class ADAPTSPH_API Particles {
   FieldArray& field(const std::string& name);
   const FieldArray& field(const std::string& name) const;
   std::vector<std::string> field_names() const;
+  /// Particle i's position as three coordinates (z = 0 in 2D), as expressions of x, y, z take it.
+  std::array<double, 3> point(std::size_t i) const;
 
   /// Appends n particles with fresh ids (origin = own id, level 0) and zeroed fields;
   /// returns the index of the first.
