@@ -150,6 +150,9 @@ class Continuity : public Module {
     double* rho = p.field("density").data.data();
     double* rate = p.field("density_rate").data.data();
     double* grad = p.field("velocity_gradient").data.data();
+    volume_.resize(n);  // V_j = m_j / rho_j once per particle, not once per pair
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
 #pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       double drho = 0.0;
@@ -163,7 +166,7 @@ class Continuity : public Module {
         }
         const double F = kernel.gradient_over_r(std::sqrt(r2), 0.5 * (h[i] + h[j]));
         if (F == 0.0) continue;
-        const double vol = m[j] / rho[j];
+        const double vol = volume_[j];
         for (int a = 0; a < D; ++a) {
           const double dv = v[j * D + a] - v[i * D + a];
           drho -= m[j] * dv * F * dx[a];  // m_j (v_i - v_j) . grad_i W, eq. 4
@@ -190,6 +193,7 @@ class Continuity : public Module {
 
   std::vector<MaterialGroups> materials_;
   bool correct_;
+  std::vector<double> volume_;
 };
 
 // ---- momentum (eq. 3) ----
