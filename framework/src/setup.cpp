@@ -219,22 +219,18 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
   std::vector<ModuleBlock> blocks;
   collect(deck.root, blocks, diag);
 
-  // Load only the libraries providing the names this deck uses.
+  // Load only the libraries providing the names this deck uses; a name nobody provides is
+  // reported below, where its block is known, with the names that do exist.
   std::set<ModuleName> wanted;
   for (const auto& mb : blocks)
     if (const DeckEntry* t = mb.block->find("type")) wanted.insert({mb.category, expand_references(t->value, plan->variables)});
-  std::set<ModuleName> missing;
+  std::map<ModuleName, std::string> available;
   try {
-    missing = loader.load_providers(wanted);
+    loader.load_providers(wanted);
+    available = loader.available();
   } catch (const InputError& e) {
     diag.append(e.diagnostics());
     throw InputError(diag);
-  }
-
-  std::map<ModuleName, std::string> available;
-  try {
-    available = loader.available();
-  } catch (const InputError&) {
   }
 
   struct Pending {
@@ -275,7 +271,6 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
     Params p = validate(b, entry->schema, ctx, diag, {"type"});
     pending.push_back({&b, entry, std::move(p)});
   }
-  (void)missing;
   // Every run needs particles and a way to move them.
   for (const auto& [block, category] : {std::pair<const char*, const char*>{"Geometry", "geometry"},
                                         std::pair<const char*, const char*>{"Integrator", "integrator"}}) {
