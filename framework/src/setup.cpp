@@ -161,6 +161,8 @@ int category_order(const std::string& c) {
 std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLoader& loader) {
   auto plan = std::make_unique<Plan>();
   Diagnostics diag;
+  // Where errors about the deck as a whole (a missing block) point: its file, no line.
+  const SourceLocation whole_deck{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0};
   plan->variables = DeckVariables::from_deck(deck.root, diag);
 
   // [Problem] first: the spatial dimension shapes every vector parameter.
@@ -170,7 +172,7 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
   std::string stem = fs::path(deck.main_file).stem().string();
   s.deck_directory = fs::path(deck.main_file).parent_path();
   if (!problem) {
-    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+    diag.error(whole_deck,
                "the deck has no [Problem] block")
         .notes.push_back("add: [Problem] dimension = 2 end_time = 1 ms []");
   } else {
@@ -279,7 +281,7 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
     std::vector<std::string> names;
     for (const auto& [n, file] : available)
       if (n.first == category) names.push_back(n.second);
-    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+    diag.error(whole_deck,
                std::string("the deck has no [") + block + "] block")
         .notes.push_back(std::string(category) + " modules: " + (names.empty() ? "(none available)" : join(names)));
   }
@@ -325,7 +327,7 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
     }
   }
   if (needs_neighbours && !deck.root.child("Kernel")) {
-    diag.error(SourceLocation{std::make_shared<SourceFile>(SourceFile{deck.main_file.string(), ""}), 0, 0},
+    diag.error(whole_deck,
                "the deck has no [Kernel] block, but its SPH particles need one")
         .notes.push_back("add: [Kernel] type = gaussian []");
   }
