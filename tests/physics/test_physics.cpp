@@ -229,3 +229,33 @@ TEST(SpinningBody, ConservesMomentumAngularMomentumAndEnergyOver1000Steps) {
   EXPECT_LT(de, 1e-8);
   fs::remove_all(r.out);
 }
+
+namespace {
+
+// The first step of the free spinning plate is limited by the CFL condition alone (no stress, so no
+// acceleration yet): dt = cfl * h / (c + max |v|), where c must be the longitudinal wave speed
+// sqrt((K + 4G/3) / rho), not the bulk sound speed sqrt(K / rho) of the equation of state.
+TEST(TimeStep, FirstStepFollowsTheLongitudinalWaveSpeed) {
+  RunResult r = run_deck("spinning-body.deck", "dt", "Problem/max_steps=2");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table h = read_csv(r.out / "history.csv");
+  std::vector<double> dt = h.column("dt"), step = h.column("step");
+  ASSERT_GE(dt.size(), 2u);
+  ASSERT_EQ(step[1], 1);
+  // The deck: 20 mm x 10 mm, spacing 0.5 mm (cell centres), h = 1.2 spacing, v = (vx - w (y - H/2),
+  // w (x - W/2)) with vx = 2 m/s, w = 50 rad/s; aluminium E = 70 GPa, nu = 0.33, rho = 2700.
+  const double E = 70e9, nu = 0.33, rho = 2700, K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  const double c_p = std::sqrt((K + 4 * G / 3) / rho), c_bulk = std::sqrt(K / rho);
+  double vmax = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 20; ++j) {
+      double x = (i + 0.5) * 0.5e-3, y = (j + 0.5) * 0.5e-3;
+      vmax = std::max(vmax, std::hypot(2.0 - 50.0 * (y - 5e-3), 50.0 * (x - 10e-3)));
+    }
+  const double hsm = 1.2 * 0.5e-3, cfl = 0.3;
+  EXPECT_NEAR(dt[1], cfl * hsm / (c_p + vmax), 1e-9 * dt[1]);
+  EXPECT_LT(dt[1], 0.9 * cfl * hsm / (c_bulk + vmax)) << "the bulk sound speed would allow a longer, unstable step";
+  fs::remove_all(r.out);
+}
+
+}  // namespace
