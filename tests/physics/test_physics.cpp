@@ -259,3 +259,50 @@ TEST(TimeStep, FirstStepFollowsTheLongitudinalWaveSpeed) {
 }
 
 }  // namespace
+
+namespace {
+
+// Uniaxial tension of an elastic-perfectly plastic strip (strength/von_mises), 2D plane strain with
+// free lateral edges. The stress is the mean sigma_xx = -p + S_xx of the particles in the middle of
+// the gauge (region group 'centre'), the strain the grip displacement over the gauge length.
+// References: elastic slope E / (1 - nu^2) (plane strain, sigma_yy = 0), within 3 %; plateau
+// 2 sigma_y / sqrt(3) (plane strain, plastically incompressible, sigma_zz = sigma_xx / 2), within 2 %,
+// measured between 2 and 4 yield strains, before the centre is constrained by necking. The grip force
+// is not used: the kernel sums carry less force next to the free edges (about 3.5 % here). At
+// dx = 1 mm the strip holds the plateau to beyond 4 yield strains; at dx = 0.5 mm its slope is closer
+// (-0.2 %) but it fractures numerically at about 3.8 yield strains (without adaptivity, as in the
+// paper's Sect. 4.1), so the plateau window is checked at the coarser resolution.
+TEST(PlasticTension, ElasticSlopeAndPlateauInTheGauge) {
+  RunResult r = run_deck("tension-plastic.deck", "tension", "dx=1mm Problem/end_time=0.2ms");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table h = read_csv(r.out / "history.csv");
+  std::vector<double> sxx = h.column("mean:stress_xx:centre"), p = h.column("mean:pressure:centre"),
+                      u = h.column("Conditions/pull/displacement_x");
+  ASSERT_GT(sxx.size(), 10u);
+  const double E = 200e9, nu = 0.3, sigma_y = 200e6, L = 0.06;
+  const double modulus = E / (1 - nu * nu), plateau = 2 * sigma_y / std::sqrt(3.0);
+  const double yield_strain = 1.125 * sigma_y / modulus;  // first yield at sigma_y / sqrt(1 - nu + nu^2)
+  double sum_se = 0, sum_ee = 0;
+  int elastic = 0, plastic = 0;
+  for (std::size_t i = 0; i < sxx.size(); ++i) {
+    const double strain = u[i] / L, stress = sxx[i] - p[i];
+    if (strain > 0.1 * yield_strain && strain < 0.8 * yield_strain) {
+      sum_se += stress * strain;
+      sum_ee += strain * strain;
+      ++elastic;
+    }
+    if (strain > 2 * yield_strain && strain < 4 * yield_strain) {
+      EXPECT_NEAR(stress / plateau, 1.0, 0.02) << "strain " << strain;
+      ++plastic;
+    }
+  }
+  ASSERT_GE(elastic, 3);
+  ASSERT_GE(plastic, 3);
+  const double slope = sum_se / sum_ee;  // least squares through the origin
+  std::printf("[ tension  ] elastic slope %.1f GPa (reference %.1f), %d plateau samples\n", slope / 1e9,
+              modulus / 1e9, plastic);
+  EXPECT_NEAR(slope / modulus, 1.0, 0.03);
+  fs::remove_all(r.out);
+}
+
+}  // namespace
