@@ -4,6 +4,8 @@
 #include "conditions.hpp"
 
 #include <adaptsph/groups.hpp>
+
+#include <algorithm>
 #include <adaptsph/simulation.hpp>
 
 namespace adaptsph::conditions {
@@ -45,9 +47,13 @@ class ImposedMotion : public Module {
     FieldArray& v = p.field("velocity");
     FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
     const int dim = p.dimension();
+    // A velocity that depends on t only (a grip) is evaluated once, not once per particle.
+    bool uniform = std::none_of(velocity_.components.begin(), velocity_.components.end(),
+                                [](const Expression& e) { return e.uses_space(); });
+    std::array<double, 3> vel{0.0, 0.0, 0.0};
+    if (uniform && !velocity_.components.empty()) vel = velocity_({0.0, 0.0, 0.0}, t);
     for (std::size_t i : selection_.indices(p)) {
-      std::array<double, 3> vel{0.0, 0.0, 0.0};
-      if (!velocity_.components.empty()) vel = velocity_(p.point(i), t);
+      if (!uniform) vel = velocity_(p.point(i), t);
       for (int d = 0; d < dim; ++d) {
         v.at(i)[d] = vel[d];
         if (a) a->at(i)[d] = 0.0;
