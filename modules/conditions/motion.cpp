@@ -4,9 +4,9 @@
 #include "conditions.hpp"
 
 #include <adaptsph/groups.hpp>
+#include <adaptsph/simulation.hpp>
 
 #include <algorithm>
-#include <adaptsph/simulation.hpp>
 
 namespace adaptsph::conditions {
 namespace {
