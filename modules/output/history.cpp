@@ -19,12 +19,15 @@ class History : public Module {
         every_(a.params.integer("every")),
         file_(a.params.has("file") ? a.params.string("file") : a.block_name + ".csv"),
         reduction_text_(a.params.names("reductions")),
-        reductions_where_(a.params.where("reductions")) {}
+        reductions_where_(a.params.where("reductions")) {
+    for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text));
+  }
 
   void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::diagnostics); }
 
   void setup(Simulation& sim) override {
-    for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text, sim.particles));
+    for (auto& r : reductions_) resolve(r, sim.particles);
+    resolved_ = true;
     path_ = sim.output_directory() / file_;
     out_.open(path_);
     if (!out_) throw RunError("output/history: cannot write " + path_.string());
@@ -40,6 +43,7 @@ class History : public Module {
   }
 
   void finish(Simulation& sim) override {
+    if (!resolved_) return;  // setup failed: there is nothing to finish
     if (last_step_ != sim.step) write(sim);
     out_.flush();
   }
@@ -130,59 +134,110 @@ class History : public Module {
   std::vector<std::string> monitors_;
 
   // A user-defined reduction over a particle group: "op:field:group", op one of sum, mean, min,
-  // max; the field a scalar, or a component such as velocity_x or stress_xy.
-  struct Reduction {
-    std::string text, op, field;
+  // max; the field a scalar, or a component such as velocity_x or stress_xy. An optional fourth
+  // part keeps only the particles where a field is above or below a value:
+  // "max:position_z:rod:plastic_strain>0.01" is the top of the rod's plastic zone.
+  struct FieldComponent {
+    std::string field;
     int component = 0;
+  };
+  struct Reduction {
+    std::string text, op, group_name;
+    FieldComponent value;
     int group = -1;
+    bool filtered = false;
+    FieldComponent filter;
+    bool above = true;
+    double threshold = 0;
   };
   std::vector<std::string> reduction_text_;
   SourceLocation reductions_where_;
   std::vector<Reduction> reductions_;
+  bool resolved_ = false;
 
-  Reduction parse_reduction(const std::string& text, const Particles& p) const {
-    auto fail = [&](const std::string& why, std::vector<std::string> notes = {}) {
-      return InputError(reductions_where_, "[Outputs] 'reductions': '" + text + "': " + why, std::move(notes));
-    };
-    std::size_t a = text.find(':'), b = text.find(':', a == std::string::npos ? a : a + 1);
-    if (a == std::string::npos || b == std::string::npos)
-      throw fail("write op:field:group, e.g. mean:velocity_x:grip");
-    Reduction r{text, text.substr(0, a), text.substr(a + 1, b - a - 1), 0, -1};
+  InputError reduction_error(const std::string& text, const std::string& why, std::vector<std::string> notes = {}) const {
+    return InputError(reductions_where_, "[Outputs] 'reductions': '" + text + "': " + why, std::move(notes));
+  }
+
+  // The form of a reduction, checked with the deck; its fields and group are resolved at setup.
+  Reduction parse_reduction(const std::string& text) const {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+      std::size_t colon = text.find(':', start);
+      parts.push_back(text.substr(start, colon - start));
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+    if (parts.size() < 3 || parts.size() > 4)
+      throw reduction_error(text, "write op:field:group or op:field:group:field>value, e.g. mean:velocity_x:grip");
+    Reduction r;
+    r.text = text;
+    r.op = parts[0];
+    r.value.field = parts[1];
+    r.group_name = parts[2];
     const std::vector<std::string> ops = {"sum", "mean", "min", "max"};
     if (std::find(ops.begin(), ops.end(), r.op) == ops.end())
-      throw fail("unknown operation '" + r.op + "'", {suggestion_note(r.op, ops, "operations")});
-    std::string group = text.substr(b + 1);
-    r.group = p.find_group(group);
-    if (r.group < 0) throw fail("there is no particle group '" + group + "'", {suggestion_note(group, p.group_names(), "groups")});
-    if (!p.has_field(r.field)) {
-      // A component: the suffix names the axes ("velocity_x", "stress_xy").
-      std::size_t u = r.field.rfind('_');
-      std::string base = u == std::string::npos ? "" : r.field.substr(0, u), axes = u == std::string::npos ? "" : r.field.substr(u + 1);
-      const int D = p.dimension();
-      auto axis = [&](char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' && D == 3 ? 2 : -1; };
-      bool ok = !base.empty() && p.has_field(base);
-      if (ok && p.field(base).spec.kind == FieldKind::vector && axes.size() == 1 && axis(axes[0]) >= 0)
-        r.component = axis(axes[0]);
-      else if (ok && p.field(base).spec.kind == FieldKind::tensor && axes.size() == 2 && axis(axes[0]) >= 0 &&
-               axis(axes[1]) >= 0)
-        r.component = axis(axes[0]) * D + axis(axes[1]);
-      else
-        throw fail("this scene has no particle field or component '" + r.field + "'",
-                   {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
-      r.field = base;
-    } else if (p.field(r.field).components != 1) {
-      throw fail("'" + r.field + "' has several components; name one, e.g. " + r.field + "_x");
+      throw reduction_error(text, "unknown operation '" + r.op + "'", {suggestion_note(r.op, ops, "operations")});
+    if (parts.size() == 4) {
+      const std::string& cond = parts[3];
+      std::size_t rel = cond.find_first_of("<>");
+      std::size_t used = 0;
+      try {
+        if (rel != std::string::npos) r.threshold = std::stod(cond.substr(rel + 1), &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (rel == std::string::npos || rel == 0 || used == 0 || used != cond.size() - rel - 1)
+        throw reduction_error(text, "the filter '" + cond + "' is not field>value or field<value, e.g. plastic_strain>0.01");
+      r.filtered = true;
+      r.filter.field = cond.substr(0, rel);
+      r.above = cond[rel] == '>';
     }
     return r;
   }
 
+  void resolve(Reduction& r, const Particles& p) const {
+    r.group = p.find_group(r.group_name);
+    if (r.group < 0)
+      throw reduction_error(r.text, "there is no particle group '" + r.group_name + "'",
+                            {suggestion_note(r.group_name, p.group_names(), "groups")});
+    r.value = resolve_field(r.value.field, r.text, p);
+    if (r.filtered) r.filter = resolve_field(r.filter.field, r.text, p);
+  }
+
+  // A scalar field, or one component of a vector or tensor field named by its axes' suffix.
+  FieldComponent resolve_field(const std::string& name, const std::string& text, const Particles& p) const {
+    if (p.has_field(name)) {
+      if (p.field(name).components != 1)
+        throw reduction_error(text, "'" + name + "' has several components; name one, e.g. " + name + "_x");
+      return {name, 0};
+    }
+    std::size_t u = name.rfind('_');
+    std::string base = u == std::string::npos ? "" : name.substr(0, u), axes = u == std::string::npos ? "" : name.substr(u + 1);
+    const int D = p.dimension();
+    auto axis = [&](char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' && D == 3 ? 2 : -1; };
+    bool ok = !base.empty() && p.has_field(base);
+    if (ok && p.field(base).spec.kind == FieldKind::vector && axes.size() == 1 && axis(axes[0]) >= 0)
+      return {base, axis(axes[0])};
+    if (ok && p.field(base).spec.kind == FieldKind::tensor && axes.size() == 2 && axis(axes[0]) >= 0 && axis(axes[1]) >= 0)
+      return {base, axis(axes[0]) * D + axis(axes[1])};
+    throw reduction_error(text, "this scene has no particle field or component '" + name + "'",
+                          {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
+  }
+
+  // A reduction over no particle (an empty group, nothing passing the filter) writes 0.
   static double reduce(const Reduction& r, const Particles& p) {
-    const FieldArray& f = p.field(r.field);
+    const FieldArray& f = p.field(r.value.field);
+    const FieldArray* g = r.filtered ? &p.field(r.filter.field) : nullptr;
     double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t count = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.group[i] != r.group) continue;
-      double v = f.at(i)[r.component];
+      if (g) {
+        double c = g->at(i)[r.filter.component];
+        if (r.above ? !(c > r.threshold) : !(c < r.threshold)) continue;
+      }
+      double v = f.at(i)[r.value.component];
       sum += v;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
@@ -207,7 +262,9 @@ void register_history(Registrar& r) {
   s.string("file", "file name in the output directory (default: <block name>.csv)").optional();
   s.names("reductions",
           "extra columns reduced over a particle group, each op:field:group with op sum, mean, min or max and "
-          "a scalar field or a component, e.g. 'mean:velocity_x:grip max:von_mises:specimen'")
+          "a scalar field or a component, e.g. 'mean:velocity_x:grip max:von_mises:specimen'; an optional "
+          "fourth part field>value or field<value keeps only the particles passing it, e.g. "
+          "'max:position_z:rod:plastic_strain>0.01' (a reduction over no particle is 0)")
       .optional("");
   r.add<History>(std::move(s));
 }

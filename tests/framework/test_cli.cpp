@@ -147,7 +147,8 @@ TEST(Cli, ModuleErrorDuringSetupIsAnInputError) {
 }
 
 // output/history with user-defined reductions over a group, checked against the ballistic
-// solution (leapfrog is exact for uniform gravity): mean v_y = v0 - g t.
+// solution (leapfrog is exact for uniform gravity): mean v_y = v0 - g t; filtered reductions
+// keep only the lattice columns their condition selects (x = 0.5, 1.5, 2.5, 3.5 mm).
 TEST(Cli, HistoryReductionsOverAGroup) {
   fs::path dir = temp_dir("reductions");
   std::ofstream(dir / "r.deck") << R"(
@@ -182,7 +183,7 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   [history]
     type = history
     interval = 50 ms
-    reductions = 'mean:velocity_y:block sum:mass:block min:position_x:block'
+    reductions = 'mean:velocity_y:block sum:mass:block min:position_x:block max:position_x:block:position_x<2e-3 sum:mass:block:position_x>3e-3 sum:mass:block:velocity_y>5'
   []
 []
 )";
@@ -191,22 +192,36 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   std::ifstream in(dir / "out" / "history.csv");
   std::string header, line, last;
   std::getline(in, header);
-  EXPECT_NE(header.find(",mean:velocity_y:block,sum:mass:block,min:position_x:block"), std::string::npos) << header;
+  EXPECT_NE(header.find(",mean:velocity_y:block,sum:mass:block,min:position_x:block,max:position_x:block:position_x<2e-3,"
+                        "sum:mass:block:position_x>3e-3,sum:mass:block:velocity_y>5"),
+            std::string::npos)
+      << header;
   while (std::getline(in, line)) last = line;
   std::vector<double> cols;
   std::stringstream ss(last);
   for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
-  ASSERT_GE(cols.size(), 3u);
+  ASSERT_GE(cols.size(), 6u);
   const std::size_t n = cols.size();
   EXPECT_NEAR(cols[0], 0.1, 1e-12);
-  EXPECT_NEAR(cols[n - 3], 2.0 - 9.81 * 0.1, 1e-12);
-  EXPECT_NEAR(cols[n - 2], 8 * 1000 * 1e-6, 1e-15);
-  EXPECT_NEAR(cols[n - 1], 0.0005, 1e-15);
+  EXPECT_NEAR(cols[n - 6], 2.0 - 9.81 * 0.1, 1e-12);
+  EXPECT_NEAR(cols[n - 5], 8 * 1000 * 1e-6, 1e-15);
+  EXPECT_NEAR(cols[n - 4], 0.0005, 1e-15);
+  EXPECT_NEAR(cols[n - 3], 0.0015, 1e-15);       // the two columns left of x = 2 mm: the second one
+  EXPECT_NEAR(cols[n - 2], 2 * 1000 * 1e-6, 1e-15);  // the last column, two particles
+  EXPECT_EQ(cols[n - 1], 0.0);                       // nothing is that fast: a filter nobody passes gives 0
   Result bad = sh("check " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string());
   EXPECT_EQ(bad.status, 0) << bad.output;
   Result wrong = sh("run " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string() +
                     " Outputs/history/reductions=avg:velocity_y:block");
   EXPECT_EQ(wrong.status, 1) << wrong.output;
   EXPECT_NE(wrong.output.find("unknown operation 'avg'"), std::string::npos) << wrong.output;
+  Result bad_filter = sh("check " + (dir / "r.deck").string() + " Outputs/history/reductions=max:position_x:block:mass=1");
+  EXPECT_EQ(bad_filter.status, 1) << bad_filter.output;
+  EXPECT_NE(bad_filter.output.find("the filter 'mass=1' is not field>value or field<value"), std::string::npos)
+      << bad_filter.output;
+  Result bad_field = sh("run " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string() +
+                         " 'Outputs/history/reductions=max:position_x:block:strain>1'");  // quoted: > is a shell redirection
+  EXPECT_EQ(bad_field.status, 1) << bad_field.output;
+  EXPECT_NE(bad_field.output.find("this scene has no particle field or component 'strain'"), std::string::npos) << bad_field.output;
   fs::remove_all(dir);
 }
