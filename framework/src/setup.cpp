@@ -232,6 +232,20 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
 
   std::vector<ModuleBlock> blocks;
   collect(deck.root, blocks, diag);
+  // 'enable = false' leaves a module block out of the run, so that one deck can switch a clamp or
+  // an output on and off with a variable or an override.
+  blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
+                              [&](const ModuleBlock& mb) {
+                                const DeckEntry* e = mb.block->find("enable");
+                                if (!e) return false;
+                                try {
+                                  return !parse_bool(expand_references(e->value, plan->variables));
+                                } catch (const ValueError& x) {
+                                  diag.error(e->value_location, "[" + mb.block->path + "] 'enable': " + x.what());
+                                  return true;
+                                }
+                              }),
+               blocks.end());
 
   // Load only the libraries providing the names this deck uses; a name nobody provides is
   // reported below, where its block is known, with the names that do exist.
@@ -282,7 +296,7 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
                             "); it belongs in " + with_article(n.first) + " block");
       continue;
     }
-    Params p = validate(b, entry->schema, ctx, diag, {"type"});
+    Params p = validate(b, entry->schema, ctx, diag, {"type", "enable"});
     pending.push_back({&b, entry, std::move(p)});
   }
   // Every run needs particles and a way to move them.

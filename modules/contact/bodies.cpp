@@ -200,10 +200,9 @@ class MeshBody : public Module {
       for (int d = 0; d < dim_; ++d) b.position[d] += dt * momentum_[d] / mass_;
       drift_rotation(dt);
       b.rotation = rotation_matrix(q_);
-    } else {
-      publish(sim);
     }
     update_rates();
+    if (stage == Stage::integration) publish(sim);  // the end-of-step velocity, after the second half kick
   }
 
  private:

@@ -224,3 +224,120 @@ TEST(RigidImpact, MomentumOfParticlesAndRigidBodyIsConserved) {
   EXPECT_LT(dp, 1e-10 * std::abs(a[0]));
   EXPECT_LT(dL, 1e-10 * std::abs(a[2]));
 }
+
+// The 3D companion (decks/contact/rigid-impact-3d.deck): a tilted torus spinning about two axes
+// ploughs through free particles with friction. Its torque is taken about the particles'
+// positions, so the total angular momentum about the origin, particles' plus the torus's
+// L_c + x_c x P, is conserved as well as the momentum.
+namespace {
+std::array<double, 6> momenta_3d(const Table& t, std::size_t i, const std::array<double, 3>& c0) {
+  const char* ax[] = {"x", "y", "z"};
+  std::array<double, 3> P{}, c{}, Pb{};
+  for (int d = 0; d < 3; ++d) {
+    Pb[d] = t.at(i, std::string("Bodies/torus/momentum_") + ax[d]);
+    P[d] = t.at(i, std::string("momentum_") + ax[d]) + Pb[d];
+    c[d] = c0[d] + t.at(i, std::string("Bodies/torus/displacement_") + ax[d]);
+  }
+  const std::array<double, 3> cxP = {c[1] * Pb[2] - c[2] * Pb[1], c[2] * Pb[0] - c[0] * Pb[2], c[0] * Pb[1] - c[1] * Pb[0]};
+  std::array<double, 6> out{};
+  for (int d = 0; d < 3; ++d) {
+    out[d] = P[d];
+    out[3 + d] = t.at(i, std::string("angular_momentum_") + ax[d]) + t.at(i, std::string("Bodies/torus/angular_momentum_") + ax[d]) + cxP[d];
+  }
+  return out;
+}
+const std::array<double, 3> kTorusCentre = {1e-3, 0.5e-3, 5e-3};  // the deck's torus centre
+}  // namespace
+
+TEST(RigidImpact3D, MomentumOfParticlesAndTumblingTorusIsConserved) {
+  Table t = run_deck("rigid-impact-3d.deck", "impact3d");
+  ASSERT_GT(t.rows.size(), 100u);
+  const auto a = momenta_3d(t, 0, kTorusCentre);
+  const double P = std::hypot(a[0], a[1], a[2]), L = std::hypot(a[3], a[4], a[5]);
+  double dp = 0, dL = 0, contacts = 0, closest = 1;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto b = momenta_3d(t, i, kTorusCentre);
+    for (int d = 0; d < 3; ++d) {
+      dp = std::max(dp, std::abs(b[d] - a[d]));
+      dL = std::max(dL, std::abs(b[3 + d] - a[3 + d]));
+    }
+    contacts = std::max(contacts, t.at(i, "Contact/torus/contacts"));
+    closest = std::min(closest, t.at(i, "Contact/torus/min_distance"));
+  }
+  const std::size_t last = t.rows.size() - 1;
+  const double Lx0 = t.at(0, "Bodies/torus/angular_momentum_x"), Lx = t.at(last, "Bodies/torus/angular_momentum_x");
+  const double Pz0 = t.at(0, "Bodies/torus/momentum_z"), Pz = t.at(last, "Bodies/torus/momentum_z");
+  std::printf("[ measured ] up to %.0f contacts, closest %.2f R; the torus kept %.3f of its momentum_z and %.3f of its "
+              "spin L_x; momentum error %.2e, angular momentum error %.2e (relative)\n",
+              contacts, closest / 0.4e-3, Pz / Pz0, Lx / Lx0, dp / P, dL / L);
+  EXPECT_GT(contacts, 10);
+  EXPECT_GT(closest, 0.0);               // nothing went through the surface
+  EXPECT_LT(Pz / Pz0, 0.9);              // a real exchange: the torus was slowed
+  EXPECT_LT(std::abs(Lx / Lx0 - 1), 0.9);
+  EXPECT_GT(std::abs(Lx / Lx0 - 1), 0.1);  // and its spin changed
+  EXPECT_LT(dp, 1e-10 * P);
+  EXPECT_LT(dL, 1e-10 * L);
+}
+
+// Flying away from the particles the torus tumbles freely: its angular momentum (world frame) is
+// constant and so is its kinetic energy, sum over principal axes of (R^T L)_k^2 / (2 I_k), which the
+// integration of the rotation keeps only if it turns the inertia tensor consistently.
+TEST(RigidImpact3D, TorqueFreeTumblingKeepsAngularMomentumAndEnergy) {
+  Table t = run_deck("rigid-impact-3d.deck", "tumble", "v0=-3m/s");
+  ASSERT_GT(t.rows.size(), 100u);
+  double dK = 0, dL = 0, contacts = 0;
+  const double K0 = t.at(0, "Bodies/torus/kinetic_energy");
+  const char* ax[] = {"x", "y", "z"};
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    dK = std::max(dK, std::abs(t.at(i, "Bodies/torus/kinetic_energy") - K0));
+    for (auto a : ax) {
+      const std::string c = std::string("Bodies/torus/angular_momentum_") + a;
+      dL = std::max(dL, std::abs(t.at(i, c) - t.at(0, c)));
+    }
+    contacts = std::max(contacts, t.at(i, "Contact/torus/contacts"));
+  }
+  std::printf("[ measured ] torque-free: kinetic energy kept to %.2e, angular momentum to %.2e\n", dK / K0, dL);
+  EXPECT_EQ(contacts, 0);
+  EXPECT_EQ(dL, 0.0);  // no torque, nothing changes it
+  EXPECT_LT(dK, 1e-9 * K0);
+}
+
+// The paper's Sect. 4.3 scene without adaptivity (decks/contact/torus-membrane.deck): the torus
+// falls freely (leapfrog is exact for uniform gravity) until the first contact, is stopped by the
+// clamped membrane and thrown back up, slower than it came (the membrane keeps some energy and the
+// artificial viscosity dissipates some), then decelerates at g again.
+TEST(TorusMembrane, FallsFreelyIsStoppedAndRebounds) {
+  Table t = run_deck("torus-membrane.deck", "torus", "Problem/end_time=6ms Outputs/particles/interval=2ms");
+  ASSERT_GT(t.rows.size(), 100u);
+  const double g = 9.81, v0 = 1.0;
+  double fall_error = 0, t_contact = -1, v_impact = 0, v_rebound = -1, lowest = 0;
+  std::size_t i = 0;
+  for (; i < t.rows.size() && t.at(i, "Contact/torus/contacts") == 0; ++i) {
+    const double s = t.at(i, "time");
+    fall_error = std::max(fall_error, std::abs(t.at(i, "Bodies/torus/displacement_z") - (-v0 * s - 0.5 * g * s * s)));
+    v_impact = t.at(i, "Bodies/torus/velocity_z");
+  }
+  ASSERT_LT(i, t.rows.size()) << "the torus never touched the membrane";
+  t_contact = t.at(i, "time");
+  std::size_t left = 0;
+  for (; i < t.rows.size(); ++i) {
+    lowest = std::min(lowest, t.at(i, "Bodies/torus/displacement_z"));
+    if (!left && t.at(i, "Contact/torus/contacts") == 0) left = i;
+    v_rebound = std::max(v_rebound, t.at(i, "Bodies/torus/velocity_z"));
+  }
+  ASSERT_GT(left, 0u) << "the torus never left the membrane";
+  const std::size_t last = t.rows.size() - 1;
+  // From two rows after the last contact: the row where the count first reads 0 may still
+  // follow a kick by the last contact force.
+  ASSERT_LT(left + 2, last);
+  const double a_after = (t.at(last, "Bodies/torus/velocity_z") - t.at(left + 2, "Bodies/torus/velocity_z")) /
+                         (t.at(last, "time") - t.at(left + 2, "time"));
+  const double gap = 2e-3 - 0.5e-3;  // the deck's gap minus the contact range: where contact begins
+  std::printf("[ measured ] free fall to %.2e m of v0 t + g t^2 / 2; first contact at %.3f ms; impact %.3f m/s, "
+              "rebound %.3f m/s (restitution %.3f); dent %.3f mm; deceleration after leaving %.3f m/s^2\n",
+              fall_error, 1e3 * t_contact, -v_impact, v_rebound, v_rebound / -v_impact, 1e3 * (-lowest - gap), -a_after);
+  EXPECT_LT(fall_error, 1e-12);
+  EXPECT_GT(v_rebound, 0.3 * -v_impact);  // thrown back up,
+  EXPECT_LT(v_rebound, -v_impact);         // but not faster than it came
+  EXPECT_NEAR(-a_after, g, 1e-6 * g);      // flying free again
+}

@@ -225,3 +225,60 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   EXPECT_NE(bad_field.output.find("this scene has no particle field or component 'strain'"), std::string::npos) << bad_field.output;
   fs::remove_all(dir);
 }
+
+// 'enable = false' leaves a module block out of the run: without gravity the block keeps its
+// initial velocity; a value that is not a boolean is an error at the value.
+TEST(Cli, EnableFalseLeavesABlockOut) {
+  fs::path dir = temp_dir("enable");
+  std::ofstream(dir / "e.deck") << R"(on = true
+[Problem]
+  dimension = 2
+  end_time = 0.1 s
+[]
+[Geometry]
+  [block]
+    type = box
+    origin = '0 0'
+    size = '2 mm 2 mm'
+    spacing = 1 mm
+    density = 1000 kg/m^3
+  []
+[]
+[Conditions]
+  [throw]
+    type = initial_velocity
+    enable = ${on}
+    velocity = '0, 2'
+  []
+  [gravity]
+    type = gravity
+    acceleration = '0 -9.81 m/s^2'
+  []
+[]
+[Integrator]
+  type = leapfrog
+  dt = 1 ms
+[]
+[Outputs]
+  [history]
+    type = history
+    reductions = 'mean:velocity_y:block'
+  []
+[]
+)";
+  auto last_velocity = [&](const std::string& args) {
+    Result r = sh("run " + (dir / "e.deck").string() + " Problem/output_directory=" + (dir / "out").string() + " " + args);
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::ifstream in(dir / "out" / "history.csv");
+    std::string line, last;
+    while (std::getline(in, line)) last = line;
+    return std::stod(last.substr(last.rfind(',') + 1));
+  };
+  EXPECT_NEAR(last_velocity(""), 2.0 - 9.81 * 0.1, 1e-12);
+  EXPECT_NEAR(last_velocity("on=false"), -9.81 * 0.1, 1e-12);
+  EXPECT_NEAR(last_velocity("Conditions/throw/enable=no"), -9.81 * 0.1, 1e-12);
+  Result bad = sh("check " + (dir / "e.deck").string() + " Conditions/throw/enable=maybe");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("[Conditions/throw] 'enable': 'maybe' is not a boolean"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
