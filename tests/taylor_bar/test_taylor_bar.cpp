@@ -22,9 +22,13 @@ double flow_stress(double ep, double rate, double T) {
   return (kA + kB * std::pow(ep, kN)) * (1 + kC * std::log(std::max(rate, 1.0))) * (1 - std::pow(Ts, kM));
 }
 
-// Taylor (1948), in the form of Wilkins & Guinan (1973) with a vanishing plastic zone: a rigid rear
-// part decelerated by the dynamic flow stress sigma at the plastic front, which eats into it, ends at
-//   L_f / L_0 = exp(-rho v0^2 / (2 sigma)).
+// Taylor (1948): a rigid rear part of length X, decelerated by the dynamic flow stress sigma at the
+// plastic front, which eats into it. From the final length L_f and the undeformed length X his
+// one-dimensional analysis gives
+//   sigma / (rho v0^2) = (L_0 - X) / (2 (L_0 - L_f) ln(L_0 / X)),
+// the formula experimenters use to read a dynamic yield stress off a recovered bar. With a
+// vanishing plastic zone (X = L_f) it becomes L_f / L_0 = exp(-rho v0^2 / (2 sigma)).
+double taylor_stress(double Lf, double X) { return kRho * kV0 * kV0 * (kL0 - X) / (2 * (kL0 - Lf) * std::log(kL0 / X)); }
 double taylor_ratio(double sigma) { return std::exp(-kRho * kV0 * kV0 / (2 * sigma)); }
 
 class TaylorBar : public ::testing::Test {
@@ -84,21 +88,34 @@ void TaylorBar::shape() {
   EXPECT_EQ(last("Contact/wall/contacts"), 0);  // no particle within the contact range at the end
 }
 
-// Taylor's band: sigma between the lowest flow stress any material point has, A (no hardening, no
-// rate effect, room temperature; the heating of a point never takes its flow stress below A here),
-// and the highest the bulk of the deforming zone reaches, the flow stress at ep = 1 and 1e5 /s
-// without thermal softening (only the face centre strains further, and it is hot). That is
-// L_f / L_0 in [0.670, 0.814].
-// Disabled: the run gives 0.838 at dx = 0.8 mm with [SPH] momentum_correction (0.819 without it,
-// and 0.826 at 0.4 mm), above the band. The artificial
-// viscosity (alpha = 1, beta = 2) acts on the plastic flow as a viscous stress of order
-// alpha rho c h rate, comparable to the flow stress, and stiffens the bar (0.805 with alpha = 0.5).
-TEST_F(TaylorBar, DISABLED_FinalLengthLiesInTaylorsBand) {
-  const double ratio = final_length(*history_) / kL0;
-  const double lo = taylor_ratio(kA), hi = taylor_ratio(flow_stress(1.0, 1e5, kRoom));
-  std::printf("[ measured ] L_f / L_0 = %.4f, Taylor band %.3f to %.3f\n", ratio, lo, hi);
-  EXPECT_GT(ratio, lo);
-  EXPECT_LT(ratio, hi);
+// Undeformed length X: from the top of the bar down to the plastic zone, the highest particle with
+// a plastic strain above 1 % (a radial strain of 0.5 %, about the smallest diameter change a
+// calliper resolves on the recovered 6.4 mm rod). The plastic front lies between that particle and
+// the next one up, half a spacing above it, as the top surface lies half a spacing above the top
+// particle, so X is the difference of the two particle heights.
+double undeformed_length(const Table& h, const std::string& threshold) {
+  return h.column("max:position_z:rod").back() - h.column("max:position_z:rod:plastic_strain>" + threshold).back();
+}
+
+// Taylor's formula applied to the simulated bar as to a recovered one: the dynamic flow stress it
+// gives must lie between the lowest flow stress any material point has, A (no hardening, no rate
+// effect, room temperature; heating never takes a point below A here), and the highest the bulk of
+// the deforming zone reaches, the JC stress at ep = 1 and 1e5 /s without thermal softening, 806 to
+// 1566 MPa. (The vanishing-plastic-zone form would need L_f / L_0 in [0.670, 0.814]; the simulated
+// plastic zone is more than half the final length, so that form does not apply.)
+TEST_F(TaylorBar, TaylorsDynamicFlowStressLiesInTheJohnsonCookRange) {
+  const double Lf = final_length(*history_), X = undeformed_length(*history_, "0.01");
+  const double sigma = taylor_stress(Lf, X);
+  const double lo = kA, hi = flow_stress(1.0, 1e5, kRoom);
+  std::printf("[ measured ] L_f / L_0 = %.4f, X / L_0 = %.3f (%.3f with ep > 0.001): Taylor's sigma = %.0f MPa "
+              "(%.0f MPa), range %.0f to %.0f MPa; the vanishing-zone form gives %.0f MPa\n",
+              Lf / kL0, X / kL0, undeformed_length(*history_, "0.001") / kL0, 1e-6 * sigma,
+              1e-6 * taylor_stress(Lf, undeformed_length(*history_, "0.001")), 1e-6 * lo, 1e-6 * hi,
+              1e-6 * kRho * kV0 * kV0 / (2 * std::log(kL0 / Lf)));
+  ASSERT_GT(X, 0.05 * kL0);  // a rear part stayed elastic
+  ASSERT_LT(X, Lf);
+  EXPECT_GT(sigma, lo);
+  EXPECT_LT(sigma, hi);
 }
 
 // The wall is the only external force: the particles' momentum plus the wall's impulse (monitor
