@@ -7,6 +7,10 @@
 // field) and its stages are driven as run() does; dt = 0 while timing so the state stays put.
 // items_per_second is particles per second (one particle through the loop).
 //
+// Material models and contact on the 3D lattice: BM_Strength times the strength stage alone for
+// von Mises and Johnson-Cook (every particle yielding), BM_Contact the contact stage alone against
+// a plane mesh of 10^4 triangles; compare with BM_Forces/3D.
+//
 // Module boundary (ARCHITECTURE decision 4: modules are called once per stage over the whole
 // particle set): BM_Dispatch_Scheduler runs the 13 stages of one step through Scheduler::run_stage
 // over N trivial modules (a virtual run() that bumps a counter, plus the scheduler's timing), and
@@ -52,7 +56,12 @@ struct Scene {
   }
 };
 
-std::string lattice_deck(int d, long long side, double spacing_mm, double artificial_stress) {
+const std::string kVonMises = "   type = von_mises\n   yield_stress = 300 MPa\n";
+
+/// The benchmark lattice; `strength` is the body of the material's [Strength] block, `extra`
+/// further top-level blocks (bodies, contact).
+std::string lattice_deck(int d, long long side, double spacing_mm, double artificial_stress,
+                         const std::string& strength = kVonMises, const std::string& extra = "") {
   const double size = static_cast<double>(side) * spacing_mm;
   std::string sz = std::to_string(size) + " mm";
   std::string text = "W = " + sz + "\nomega = 2000 rad/s\nrate = 1e4 1/s\n";
@@ -65,12 +74,11 @@ std::string lattice_deck(int d, long long side, double spacing_mm, double artifi
           " mm\n  density = 2700 kg/m^3\n []\n[]\n";
   text +=
       "[Materials]\n [aluminium]\n  density = 2700 kg/m^3\n  youngs_modulus = 70 GPa\n  poisson_ratio = 0.33\n"
-      "  [EOS]\n   type = mie_gruneisen\n  []\n  [Strength]\n   type = von_mises\n   yield_stress = 300 MPa\n  []\n"
-      " []\n[]\n";
+      "  [EOS]\n   type = mie_gruneisen\n  []\n  [Strength]\n" + strength + "  []\n []\n[]\n";
   text += "[Conditions]\n [motion]\n  type = initial_velocity\n  velocity = '-omega * (y - W/2) - rate * (x - W/2), "
           "omega * (x - W/2) + rate * (y - W/2)" +
           std::string(d == 3 ? ", 0" : "") + "'\n []\n[]\n";
-  text += "[Integrator]\n type = leapfrog\n[]\n";
+  text += "[Integrator]\n type = leapfrog\n[]\n" + extra;
   return text;
 }
 
@@ -101,6 +109,14 @@ Scene& lattice(int d, double artificial_stress = 0.0) {
     const long long side = d == 2 ? 316 : 46;
     s = make_scene(parse_deck_text(lattice_deck(d, side, 1.0, artificial_stress), "force-loop.deck"));
   }
+  return *s;
+}
+
+/// Variants of the 3D lattice for the material models and contact, cached by name.
+Scene& lattice_variant(const std::string& name, const std::string& strength, const std::string& extra = "") {
+  static std::map<std::string, std::unique_ptr<Scene>> cache;
+  auto& s = cache[name];
+  if (!s) s = make_scene(parse_deck_text(lattice_deck(3, 46, 1.0, 0.0, strength, extra), name + ".deck"));
   return *s;
 }
 
@@ -204,6 +220,46 @@ void BM_Coarsen10Percent(benchmark::State& state, int d, bool rebuild, bool chec
   state.counters["merged"] = static_cast<double>(last.merged);
   state.counters["refused_angular_momentum"] = static_cast<double>(last.refused_angular_momentum);
   state.counters["refused_smoothing_length"] = static_cast<double>(last.refused_smoothing_length);
+}
+
+// ---- material models and contact, against BM_Forces on the 3D lattice ----
+
+// Yield stresses of 0.1 MPa put every particle on the yield surface after the set-up step (the
+// stretching adds 0.5 MPa per ns), so the return mappings are timed, not only the elastic
+// predictor; the counter `plastic` is the fraction of particles that flowed.
+const std::string kVonMisesYielding = "   type = von_mises\n   yield_stress = 0.1 MPa\n";
+const std::string kJohnsonCookYielding =
+    "   type = johnson_cook\n   A = 0.1 MPa\n   B = 0.1 MPa\n   n = 0.3\n   C = 0.01\n   reference_strain_rate = 1 1/s\n"
+    "   m = 1\n   room_temperature = 293 K\n   melting_temperature = 1800 K\n";
+const std::string kJohnsonCookHeating = kJohnsonCookYielding + "   specific_heat = 900 J/(kg K)\n";
+
+/// The strength stage alone (deviatoric stress update and return mapping), one step of 1 ns.
+void BM_Strength(benchmark::State& state, const std::string& name, const std::string& strength) {
+  Scene& s = lattice_variant(name, strength);
+  for (auto _ : state) {
+    s.sim->dt = 1e-9;
+    s.plan->scheduler.run_stage(Stage::strength, *s.sim);
+  }
+  s.sim->dt = 0.0;
+  report(state, s);
+  const Particles& p = s.sim->particles;
+  const double* ep = p.field("plastic_strain").data.data();
+  state.counters["plastic"] = static_cast<double>(std::count_if(ep, ep + p.size(), [](double e) { return e > 0; })) /
+                              static_cast<double>(p.size());
+}
+
+/// The contact stage alone: 46^3 = 97 336 particles on a plane mesh of 2 x 71^2 = 10 082
+/// triangles at z = 0, range 0.6 mm, so the bottom layer (2 116 particles, 0.5 mm above it) is in
+/// contact and the rest is culled by the BVH.
+void BM_Contact(benchmark::State& state) {
+  const std::string floor =
+      "[Bodies]\n [floor]\n  type = plane\n  point = '23 mm, 23 mm, 0'\n  normal = '0 0 1'\n  length = 46 mm\n"
+      "  divisions = 71\n []\n[]\n[Contact]\n [floor]\n  type = penalty_mesh\n  bodies = floor\n  psi = 100 N\n"
+      "  range = 0.6 mm\n []\n[]\n";
+  Scene& s = lattice_variant("contact", kVonMises, floor);
+  for (auto _ : state) s.plan->scheduler.run_stage(Stage::contact, *s.sim);
+  report(state, s);
+  state.counters["contacts"] = s.sim->monitors.at("Contact/floor/contacts");
 }
 
 // ---- the force loop ----
@@ -420,6 +476,10 @@ BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D, 3, false)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D_with_neighbour_rebuild, 3, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D_default_tolerance, 3, false, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_StableTimeStep, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Strength, 3D_von_mises_yielding, "von_mises", kVonMisesYielding)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Strength, 3D_johnson_cook_yielding, "johnson_cook", kJohnsonCookYielding)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Strength, 3D_johnson_cook_heating, "johnson_cook_heating", kJohnsonCookHeating)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Contact)->Name("BM_Contact/3D_plane_10082_triangles")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Dispatch_Scheduler)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Dispatch_Direct)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(BM_Step_Scheduler, spinning_body, spinning_body)->Unit(benchmark::kMicrosecond)->UseRealTime();
