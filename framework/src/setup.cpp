@@ -421,16 +421,23 @@ std::unique_ptr<Plan> Plan::build(const Deck& deck, Registry& registry, ModuleLo
   }
 
   for (auto& m : plan->modules) plan->scheduler.add(*m.module, m.declaration, m.label());
-  if (!material_groups.empty()) {
+  // The neighbour list serves the SPH scheme, the modules that declare they use it (criteria on the
+  // coordination number), and refinement and coarsening, which keep it in step with the particles.
+  std::vector<const char*> labels;
+  if (!material_groups.empty() || needs_neighbours || refinement_driver || coarsening_driver) {
     plan->scheme.push_back(make_neighbour_search());
+    labels.push_back("framework/neighbour_search");
+  }
+  if (!material_groups.empty()) {
     plan->scheme.push_back(make_continuity(material_groups, sph));
     plan->scheme.push_back(make_momentum(sph, writes_stress));
-    const char* labels[] = {"framework/neighbour_search", "framework/continuity [SPH]", "framework/momentum [SPH]"};
-    for (std::size_t k = 0; k < plan->scheme.size(); ++k) {
-      ModuleDeclaration d;
-      plan->scheme[k]->declare(d);
-      plan->scheduler.add(*plan->scheme[k], d, labels[k]);
-    }
+    labels.push_back("framework/continuity [SPH]");
+    labels.push_back("framework/momentum [SPH]");
+  }
+  for (std::size_t k = 0; k < plan->scheme.size(); ++k) {
+    ModuleDeclaration d;
+    plan->scheme[k]->declare(d);
+    plan->scheduler.add(*plan->scheme[k], d, labels[k]);
   }
   if (refinement_driver) {
     ModuleDeclaration d;

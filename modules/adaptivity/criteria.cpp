@@ -7,6 +7,7 @@
 #include <adaptsph/simulation.hpp>
 
 #include <cmath>
+#include <unordered_map>
 
 namespace adaptsph::adaptivity {
 namespace {
@@ -30,6 +31,33 @@ class CoordinationNumber : public RefinementCriterion {
   long long threshold_;
 };
 
+// Fewer neighbours than a fraction of the particle's own reference count, the count it had when the
+// criterion first saw it (at the start, or after the split or merge that made it): the
+// coordination number "decreases" (paper Sect. 4.1) wherever the particle sits, at a free edge
+// as inside, so one number serves a whole body.
+class CoordinationNumberDrop : public RefinementCriterion {
+ public:
+  explicit CoordinationNumberDrop(const ModuleArgs& a) : fraction_(a.params.real("fraction")) {}
+  void declare(ModuleDeclaration& d) const override {
+    d.runs_at(Stage::refinement).reads({"position", "h"});
+    d.uses_neighbours();
+  }
+  void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
+    const std::vector<int> count = coordination_numbers(sim);
+    const auto& id = sim.particles.id;
+    for (std::size_t i = 0; i < count.size(); ++i) {
+      auto [it, first_seen] = reference_.try_emplace(id[i], count[i]);
+      if (!first_seen && count[i] < fraction_ * it->second) wants[i] = 1;
+    }
+  }
+
+ private:
+  double fraction_;
+  // Keyed by particle id: a split or merge makes new ids (a family merge gives the parent's back,
+  // and with it the parent's reference).
+  mutable std::unordered_map<std::int64_t, int> reference_;
+};
+
 class VonMisesAbove : public RefinementCriterion {
  public:
   explicit VonMisesAbove(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
@@ -44,35 +72,63 @@ class VonMisesAbove : public RefinementCriterion {
   double threshold_;
 };
 
+// A scalar field, or one component of a vector field ("velocity_x"), that a criterion reads.
+struct FieldComponent {
+  std::string name, base;
+  int component = -1;  // -1: the field itself, a scalar
+
+  FieldComponent(const std::string& field, int dimension) : name(field), base(field) {
+    static const char* axes[] = {"_x", "_y", "_z"};
+    for (int d = 0; d < dimension; ++d)
+      if (field.size() > 2 && field.compare(field.size() - 2, 2, axes[d]) == 0 && field != "von_mises") {
+        base = field.substr(0, field.size() - 2);
+        component = d;
+      }
+  }
+  // Set-up check, once the fields exist (the plan has already refused a field no module writes).
+  void check(const Simulation& sim, const std::string& module) const {
+    const FieldArray& f = sim.particles.field(base);
+    if (component < 0 && f.components != 1)
+      throw InputError(SourceLocation{}, module + ": field '" + name + "' is not a scalar; name a component, e.g. '" + name + "_x'");
+  }
+  int stride(const Simulation& sim) const { return sim.particles.field(base).components; }
+  int offset() const { return component < 0 ? 0 : component; }
+};
+
+// A field above a threshold: the plastic strain where the material flows, the temperature.
+class FieldAbove : public RefinementCriterion {
+ public:
+  explicit FieldAbove(const ModuleArgs& a)
+      : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
+  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({field_.base}); }
+  void setup(Simulation& sim) override { field_.check(sim, "refinement_criterion/field_above"); }
+  void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
+    const double* f = sim.particles.field(field_.base).data.data();
+    const int stride = field_.stride(sim), offset = field_.offset();
+    for (std::size_t i = 0; i < sim.particles.size(); ++i)
+      if (f[i * stride + offset] > threshold_) wants[i] = 1;
+  }
+
+ private:
+  FieldComponent field_;
+  double threshold_;
+};
+
 // |grad f| above a threshold, with the SPH gradient grad f_i = sum_j V_j (f_j - f_i) grad W_ij.
 class GradientAbove : public RefinementCriterion {
  public:
   explicit GradientAbove(const ModuleArgs& a)
-      : field_(a.params.string("field")), threshold_(a.params.real("threshold")) {
-    component_ = -1;
-    static const char* axes[] = {"_x", "_y", "_z"};
-    for (int d = 0; d < a.dimension; ++d)
-      if (field_.size() > 2 && field_.compare(field_.size() - 2, 2, axes[d]) == 0 && field_ != "von_mises") {
-        base_ = field_.substr(0, field_.size() - 2);
-        component_ = d;
-      }
-    if (component_ < 0) base_ = field_;
-  }
+      : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
   void declare(ModuleDeclaration& d) const override {
-    d.runs_at(Stage::refinement).reads({base_, "position", "mass", "density", "h"});
+    d.runs_at(Stage::refinement).reads({field_.base, "position", "mass", "density", "h"});
     d.uses_neighbours();
   }
-  void setup(Simulation& sim) override {
-    const FieldArray& f = sim.particles.field(base_);
-    if (component_ < 0 && f.components != 1)
-      throw InputError(SourceLocation{}, "refinement_criterion/gradient: field '" + field_ + "' is not a scalar; name a component, e.g. '" +
-                                             field_ + "_x'");
-  }
+  void setup(Simulation& sim) override { field_.check(sim, "refinement_criterion/gradient"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();
-    const FieldArray& f = p.field(base_);
-    const int stride = f.components, offset = component_ < 0 ? 0 : component_;
+    const FieldArray& f = p.field(field_.base);
+    const int stride = field_.stride(sim), offset = field_.offset();
     const double* x = p.field("position").data.data();
     const double* m = p.field("mass").data.data();
     const double* rho = p.field("density").data.data();
@@ -97,8 +153,7 @@ class GradientAbove : public RefinementCriterion {
   }
 
  private:
-  std::string field_, base_;
-  int component_ = -1;
+  FieldComponent field_;
   double threshold_;
 };
 
@@ -137,6 +192,14 @@ void register_refinement_criteria(Registrar& r) {
     r.add<CoordinationNumber>(std::move(s));
   }
   {
+    Schema s("refinement_criterion", "coordination_number_drop",
+             "Refine particles whose coordination number (neighbours inside the support) has fallen below `fraction` "
+             "of their own reference count, the count when the criterion first saw them: at the start, or after the "
+             "split or merge that made them. Unlike a fixed threshold it treats free edges and the interior alike.");
+    s.real("fraction", dim::none, "refine below this fraction of the reference count, e.g. 0.9").above(0).at_most(1);
+    r.add<CoordinationNumberDrop>(std::move(s));
+  }
+  {
     Schema s("refinement_criterion", "von_mises", "Refine particles whose von Mises stress exceeds `threshold`.");
     s.real("threshold", dim::pressure, "von Mises stress above which a particle is refined").above(0);
     r.add<VonMisesAbove>(std::move(s));
@@ -156,6 +219,14 @@ void register_refinement_criteria(Registrar& r) {
     s.real("threshold", dim::none, "gradient magnitude, in SI units of the field per metre (Pa/m for a stress)")
         .above(0);
     r.add<GradientAbove>(std::move(s));
+  }
+  {
+    Schema s("refinement_criterion", "field_above",
+             "Refine particles where a scalar field or a component exceeds `threshold`: 'plastic_strain' where the "
+             "material flows (a neck before it can come apart), 'temperature', 'damage'.");
+    s.string("field", "a scalar field ('plastic_strain', 'temperature', 'damage') or a component ('velocity_x')");
+    s.real("threshold", dim::none, "in SI units of the field");
+    r.add<FieldAbove>(std::move(s));
   }
 }
 

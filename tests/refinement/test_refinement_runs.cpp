@@ -153,3 +153,94 @@ TEST(RefinementCheck, APatternTheKernelCannotDoIsRefusedByCheck) {
   EXPECT_EQ(r.status, 1) << r.log;
   EXPECT_NE(r.log.find("not below the support"), std::string::npos) << r.log;
 }
+
+// The coordination-number criteria on a lattice of free particles stretched along x
+// (tests/refinement/decks/stretching-lattice.deck): positions are known exactly, x = x0 + rate
+// (x0 - W/2) t, so the neighbour counts the criteria see can be counted here, by brute force, for
+// the first split, before any child changes them.
+namespace {
+
+constexpr double kRate = 100, kSupport = 3.2e-3;  // support = 2 h, h = 1.6 mm
+constexpr int kColumns = 30, kRows = 15;
+
+// Each lattice particle's neighbour count (|x_i - x_j| < support) at stretch lambda.
+std::vector<int> lattice_counts(double lambda) {
+  std::vector<int> count;
+  for (int a = 0; a < kColumns; ++a)
+    for (int b = 0; b < kRows; ++b) {
+      int c = 0;
+      for (int i = 0; i < kColumns; ++i)
+        for (int j = 0; j < kRows; ++j) {
+          if (i == a && j == b) continue;
+          const double dx = lambda * (i - a) * 1e-3, dy = (j - b) * 1e-3;
+          c += dx * dx + dy * dy < kSupport * kSupport;
+        }
+      count.push_back(c);
+    }
+  return count;
+}
+
+struct FirstSplit {
+  double time = -1;
+  std::size_t parents = 0;
+};
+
+// The first history row with children: its time and how many particles were split (4 children
+// each, max_level = 1).
+FirstSplit first_split(const std::string& args) {
+  DeckRun r = run_deck(kDecks + "stretching-lattice.deck", "stretch", args);
+  EXPECT_EQ(r.status, 0) << r.log;
+  Table t = read_csv(r.out / "history.csv");
+  const double n0 = t.column("particles").front();
+  for (std::size_t k = 0; k < t.rows.size(); ++k)
+    if (t.at(k, "particles") > n0) return {t.at(k, "time"), static_cast<std::size_t>((t.at(k, "particles") - n0) / 3)};
+  return {};
+}
+
+}  // namespace
+
+// coordination_number_drop: a particle is split once it has fewer than 0.9 of the neighbours it
+// started with. The four at (+-3, +-1) dx leave an interior particle's support at
+// lambda = sqrt((3.2^2 - 1) / 9) = 1.01325, t = 132.5 us: 32 of 36 is below 0.9; nothing before.
+// Particles near the ends lose fewer of theirs and wait.
+TEST(RefinementCriteria, CoordinationNumberDropSplitsWhenNeighboursLeave) {
+  const double lambda1 = std::sqrt((3.2 * 3.2 - 1) / 9), t1 = (lambda1 - 1) / kRate;
+  const std::vector<int> start = lattice_counts(1.0), after = lattice_counts(lambda1 + 1e-9);
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) expected += after[i] < 0.9 * start[i];
+  const FirstSplit s = first_split("drop=true");
+  std::printf("[measured] first split at t = %.1f us (predicted %.1f us, rows every 10 us): %zu particles, predicted %zu\n",
+              1e6 * s.time, 1e6 * t1, s.parents, expected);
+  EXPECT_GT(s.time, t1);
+  EXPECT_LE(s.time, t1 + 10e-6 + 1e-9);
+  EXPECT_GT(expected, 100u);
+  EXPECT_EQ(s.parents, expected);
+}
+
+// coordination_number with a fixed threshold of 33 splits at the first step every particle that
+// has fewer to begin with (the edges), before anything has moved.
+TEST(RefinementCriteria, CoordinationNumberThresholdSplitsTheEdgesAtOnce) {
+  const std::vector<int> start = lattice_counts(1.0);
+  const std::size_t expected = std::count_if(start.begin(), start.end(), [](int c) { return c < 33; });
+  const FirstSplit s = first_split("drop=false count=true");
+  std::printf("[measured] first split at t = %.1f us: %zu particles, predicted %zu\n", 1e6 * s.time, s.parents, expected);
+  EXPECT_NEAR(s.time, 10e-6, 1e-9);  // the first history row after the start
+  EXPECT_EQ(s.parents, expected);
+}
+
+// field_above on a component: v_x = rate (x - W/2) > 0.6 m/s for the nine columns right of
+// x = W/2 + 6 mm, 9 x 15 particles, at the first step.
+TEST(RefinementCriteria, FieldAboveSplitsWhereTheComponentExceedsTheThreshold) {
+  const FirstSplit s = first_split("drop=false fast=true");
+  EXPECT_NEAR(s.time, 10e-6, 1e-9);
+  EXPECT_EQ(s.parents, 9u * kRows);
+}
+
+TEST(RefinementCheck, FieldAboveNamesAMissingField) {
+  DeckRun r = run_deck(kDecks + "stretching-lattice.deck", "stretch-bad",
+                       "drop=false fast=true Refinement/Criteria/fast/field=plastic_strain");
+  EXPECT_EQ(r.status, 1) << r.log;
+  EXPECT_NE(r.log.find("[Refinement/Criteria/fast] reads particle field 'plastic_strain', but no module writes it"),
+            std::string::npos)
+      << r.log;
+}
