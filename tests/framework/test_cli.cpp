@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -146,12 +147,9 @@ TEST(Cli, ModuleErrorDuringSetupIsAnInputError) {
   fs::remove_all(out);
 }
 
-// output/history with user-defined reductions over a group, checked against the ballistic
-// solution (leapfrog is exact for uniform gravity): mean v_y = v0 - g t; filtered reductions
-// keep only the lattice columns their condition selects (x = 0.5, 1.5, 2.5, 3.5 mm).
-TEST(Cli, HistoryReductionsOverAGroup) {
-  fs::path dir = temp_dir("reductions");
-  std::ofstream(dir / "r.deck") << R"(
+// A block thrown up under gravity, its history with reductions over the block (the reductions and
+// enable tests below).
+constexpr const char* kThrownBlock = R"(on = true
 [Problem]
   dimension = 2
   end_time = 0.1 s
@@ -168,6 +166,7 @@ TEST(Cli, HistoryReductionsOverAGroup) {
 [Conditions]
   [throw]
     type = initial_velocity
+    enable = ${on}
     velocity = '0, 2'
   []
   [gravity]
@@ -187,6 +186,13 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   []
 []
 )";
+
+// output/history with user-defined reductions over a group, checked against the ballistic
+// solution (leapfrog is exact for uniform gravity): mean v_y = v0 - g t; filtered reductions
+// keep only the lattice columns their condition selects (x = 0.5, 1.5, 2.5, 3.5 mm).
+TEST(Cli, HistoryReductionsOverAGroup) {
+  fs::path dir = temp_dir("reductions");
+  std::ofstream(dir / "r.deck") << kThrownBlock;
   Result r = sh("run " + (dir / "r.deck").string() + " Problem/output_directory=" + (dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(dir / "out" / "history.csv");
@@ -226,53 +232,21 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   fs::remove_all(dir);
 }
 
-// 'enable = false' leaves a module block out of the run: without gravity the block keeps its
-// initial velocity; a value that is not a boolean is an error at the value.
+// 'enable = false' leaves a module block out of the run: without the throw the block falls from
+// rest; a value that is not a boolean is an error at the value.
 TEST(Cli, EnableFalseLeavesABlockOut) {
   fs::path dir = temp_dir("enable");
-  std::ofstream(dir / "e.deck") << R"(on = true
-[Problem]
-  dimension = 2
-  end_time = 0.1 s
-[]
-[Geometry]
-  [block]
-    type = box
-    origin = '0 0'
-    size = '2 mm 2 mm'
-    spacing = 1 mm
-    density = 1000 kg/m^3
-  []
-[]
-[Conditions]
-  [throw]
-    type = initial_velocity
-    enable = ${on}
-    velocity = '0, 2'
-  []
-  [gravity]
-    type = gravity
-    acceleration = '0 -9.81 m/s^2'
-  []
-[]
-[Integrator]
-  type = leapfrog
-  dt = 1 ms
-[]
-[Outputs]
-  [history]
-    type = history
-    reductions = 'mean:velocity_y:block'
-  []
-[]
-)";
+  std::ofstream(dir / "e.deck") << kThrownBlock;
   auto last_velocity = [&](const std::string& args) {
     Result r = sh("run " + (dir / "e.deck").string() + " Problem/output_directory=" + (dir / "out").string() + " " + args);
     EXPECT_EQ(r.status, 0) << r.output;
     std::ifstream in(dir / "out" / "history.csv");
     std::string line, last;
     while (std::getline(in, line)) last = line;
-    return std::stod(last.substr(last.rfind(',') + 1));
+    std::vector<double> cols;
+    std::stringstream ss(last);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
+    return cols.size() < 6 ? std::nan("") : cols[cols.size() - 6];  // mean:velocity_y:block
   };
   EXPECT_NEAR(last_velocity(""), 2.0 - 9.81 * 0.1, 1e-12);
   EXPECT_NEAR(last_velocity("on=false"), -9.81 * 0.1, 1e-12);
