@@ -95,23 +95,27 @@ struct FieldComponent {
   int offset() const { return component < 0 ? 0 : component; }
 };
 
-// A field above a threshold: the plastic strain where the material flows, the temperature.
+// A field above a threshold: the plastic strain where the material flows, the temperature. The
+// threshold grows by `per_level` with each refinement level, so that children, which inherit the
+// field, are split again only where it has grown further.
 class FieldAbove : public RefinementCriterion {
  public:
   explicit FieldAbove(const ModuleArgs& a)
-      : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
+      : field_(a.params.string("field"), a.dimension),
+        threshold_(a.params.real("threshold")),
+        per_level_(a.params.real("per_level")) {}
   void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({field_.base}); }
   void setup(Simulation& sim) override { field_.check(sim, "refinement_criterion/field_above"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* f = sim.particles.field(field_.base).data.data();
     const int stride = field_.stride(sim), offset = field_.offset();
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
-      if (f[i * stride + offset] > threshold_) wants[i] = 1;
+      if (f[i * stride + offset] > threshold_ * std::pow(per_level_, sim.particles.level[i])) wants[i] = 1;
   }
 
  private:
   FieldComponent field_;
-  double threshold_;
+  double threshold_, per_level_;
 };
 
 // |grad f| above a threshold, with the SPH gradient grad f_i = sum_j V_j (f_j - f_i) grad W_ij.
@@ -225,7 +229,12 @@ void register_refinement_criteria(Registrar& r) {
              "Refine particles where a scalar field or a component exceeds `threshold`: 'plastic_strain' where the "
              "material flows (a neck before it can come apart), 'temperature', 'damage'.");
     s.string("field", "a scalar field ('plastic_strain', 'temperature', 'damage') or a component ('velocity_x')");
-    s.real("threshold", dim::none, "in SI units of the field");
+    s.real("threshold", dim::none, "in SI units of the field, for particles of level 0");
+    s.real("per_level", dim::none,
+           "factor on the threshold per refinement level: a child of level k is split again above threshold * "
+           "per_level^k (with max_level > 1)")
+        .optional("1")
+        .above(0);
     r.add<FieldAbove>(std::move(s));
   }
 }

@@ -229,11 +229,18 @@ TEST(RefinementCriteria, CoordinationNumberThresholdSplitsTheEdgesAtOnce) {
 }
 
 // field_above on a component: v_x = rate (x - W/2) > 0.6 m/s for the nine columns right of
-// x = W/2 + 6 mm, 9 x 15 particles, at the first step.
+// x = W/2 + 6 mm, 9 x 15 particles, at the first step; per_level raises the threshold for children.
 TEST(RefinementCriteria, FieldAboveSplitsWhereTheComponentExceedsTheThreshold) {
   const FirstSplit s = first_split("drop=false fast=true");
   EXPECT_NEAR(s.time, 10e-6, 1e-9);
   EXPECT_EQ(s.parents, 9u * kRows);
+  // With max_level = 2 and per_level = 1.5 the children, which inherit v_x, are split again where
+  // v_x > 0.9 m/s: the six columns right of x = W/2 + 9 mm. 450 - 135 + 135 x 4 - 90 x 4 + 90 x 16.
+  DeckRun r = run_deck(kDecks + "stretching-lattice.deck", "stretch-levels",
+                       "drop=false fast=true Refinement/max_level=2 Refinement/Criteria/fast/per_level=1.5");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table t = read_csv(r.out / "history.csv");
+  EXPECT_EQ(t.column("particles").back(), 450 - 135 + 135 * 4 - 90 * 4 + 90 * 16);
 }
 
 TEST(RefinementCheck, FieldAboveNamesAMissingField) {
