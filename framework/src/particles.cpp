@@ -126,4 +126,39 @@ int Particles::find_group(const std::string& name) const {
   return -1;
 }
 
+namespace {
+
+int axis_index(char c, int dimension) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' && dimension == 3 ? 2 : -1; }
+
+// "velocity_x" -> {"velocity", "x"}; a suffix of one or two axis letters, else no split.
+std::pair<std::string, std::string> split_axes(const std::string& name, int dimension) {
+  std::size_t u = name.rfind('_');
+  if (u == std::string::npos || u == 0) return {name, ""};
+  std::string axes = name.substr(u + 1);
+  if (axes.empty() || axes.size() > 2) return {name, ""};
+  for (char c : axes)
+    if (axis_index(c, dimension) < 0) return {name, ""};
+  return {name.substr(0, u), axes};
+}
+
+}  // namespace
+
+std::string component_field(const std::string& name, int dimension) { return split_axes(name, dimension).first; }
+
+FieldComponent find_component(const Particles& p, const std::string& name) {
+  if (p.has_field(name)) {
+    if (p.field(name).components != 1)
+      throw std::invalid_argument("'" + name + "' has several components; name one, e.g. " + name + "_x");
+    return {name, 0};
+  }
+  const int D = p.dimension();
+  auto [base, axes] = split_axes(name, D);
+  if (!axes.empty() && p.has_field(base)) {
+    const FieldKind kind = p.field(base).spec.kind;
+    if (kind == FieldKind::vector && axes.size() == 1) return {base, axis_index(axes[0], D)};
+    if (kind == FieldKind::tensor && axes.size() == 2) return {base, axis_index(axes[0], D) * D + axis_index(axes[1], D)};
+  }
+  throw std::invalid_argument("this scene has no particle field or component '" + name + "'");
+}
+
 }  // namespace adaptsph

@@ -7,6 +7,7 @@
 #include <adaptsph/simulation.hpp>
 
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace adaptsph::adaptivity {
@@ -72,27 +73,21 @@ class VonMisesAbove : public RefinementCriterion {
   double threshold_;
 };
 
-// A scalar field, or one component of a vector field ("velocity_x"), that a criterion reads.
-struct FieldComponent {
-  std::string name, base;
-  int component = -1;  // -1: the field itself, a scalar
+// The field or component a criterion reads: its field is known from the name for the declaration,
+// the component once the fields exist.
+struct CriterionField {
+  std::string name, field;
+  FieldComponent resolved;
 
-  FieldComponent(const std::string& field, int dimension) : name(field), base(field) {
-    static const char* axes[] = {"_x", "_y", "_z"};
-    for (int d = 0; d < dimension; ++d)
-      if (field.size() > 2 && field.compare(field.size() - 2, 2, axes[d]) == 0 && field != "von_mises") {
-        base = field.substr(0, field.size() - 2);
-        component = d;
-      }
+  CriterionField(const std::string& n, int dimension) : name(n), field(component_field(n, dimension)) {}
+  void resolve(const Simulation& sim, const std::string& module) {
+    try {
+      resolved = find_component(sim.particles, name);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(SourceLocation{}, module + ": " + e.what());
+    }
   }
-  // Set-up check, once the fields exist (the plan has already refused a field no module writes).
-  void check(const Simulation& sim, const std::string& module) const {
-    const FieldArray& f = sim.particles.field(base);
-    if (component < 0 && f.components != 1)
-      throw InputError(SourceLocation{}, module + ": field '" + name + "' is not a scalar; name a component, e.g. '" + name + "_x'");
-  }
-  int stride(const Simulation& sim) const { return sim.particles.field(base).components; }
-  int offset() const { return component < 0 ? 0 : component; }
+  int stride(const Simulation& sim) const { return sim.particles.field(resolved.field).components; }
 };
 
 // A field above a threshold: the plastic strain where the material flows, the temperature. The
@@ -104,17 +99,17 @@ class FieldAbove : public RefinementCriterion {
       : field_(a.params.string("field"), a.dimension),
         threshold_(a.params.real("threshold")),
         per_level_(a.params.real("per_level")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({field_.base}); }
-  void setup(Simulation& sim) override { field_.check(sim, "refinement_criterion/field_above"); }
+  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({field_.field}); }
+  void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/field_above"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const double* f = sim.particles.field(field_.base).data.data();
-    const int stride = field_.stride(sim), offset = field_.offset();
+    const double* f = sim.particles.field(field_.field).data.data();
+    const int stride = field_.stride(sim), offset = field_.resolved.component;
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (f[i * stride + offset] > threshold_ * std::pow(per_level_, sim.particles.level[i])) wants[i] = 1;
   }
 
  private:
-  FieldComponent field_;
+  CriterionField field_;
   double threshold_, per_level_;
 };
 
@@ -124,15 +119,15 @@ class GradientAbove : public RefinementCriterion {
   explicit GradientAbove(const ModuleArgs& a)
       : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
   void declare(ModuleDeclaration& d) const override {
-    d.runs_at(Stage::refinement).reads({field_.base, "position", "mass", "density", "h"});
+    d.runs_at(Stage::refinement).reads({field_.field, "position", "mass", "density", "h"});
     d.uses_neighbours();
   }
-  void setup(Simulation& sim) override { field_.check(sim, "refinement_criterion/gradient"); }
+  void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/gradient"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();
-    const FieldArray& f = p.field(field_.base);
-    const int stride = field_.stride(sim), offset = field_.offset();
+    const FieldArray& f = p.field(field_.field);
+    const int stride = field_.stride(sim), offset = field_.resolved.component;
     const double* x = p.field("position").data.data();
     const double* m = p.field("mass").data.data();
     const double* rho = p.field("density").data.data();
@@ -157,7 +152,7 @@ class GradientAbove : public RefinementCriterion {
   }
 
  private:
-  FieldComponent field_;
+  CriterionField field_;
   double threshold_;
 };
 

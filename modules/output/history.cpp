@@ -137,10 +137,6 @@ class History : public Module {
   // max; the field a scalar, or a component such as velocity_x or stress_xy. An optional fourth
   // part keeps only the particles where a field is above or below a value:
   // "max:position_z:rod:plastic_strain>0.01" is the top of the rod's plastic zone.
-  struct FieldComponent {
-    std::string field;
-    int component = 0;
-  };
   struct Reduction {
     std::string text, op, group_name;
     FieldComponent value;
@@ -205,24 +201,12 @@ class History : public Module {
     if (r.filtered) r.filter = resolve_field(r.filter.field, r.text, p);
   }
 
-  // A scalar field, or one component of a vector or tensor field named by its axes' suffix.
   FieldComponent resolve_field(const std::string& name, const std::string& text, const Particles& p) const {
-    if (p.has_field(name)) {
-      if (p.field(name).components != 1)
-        throw reduction_error(text, "'" + name + "' has several components; name one, e.g. " + name + "_x");
-      return {name, 0};
+    try {
+      return find_component(p, name);
+    } catch (const std::invalid_argument& e) {
+      throw reduction_error(text, e.what(), {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
     }
-    std::size_t u = name.rfind('_');
-    std::string base = u == std::string::npos ? "" : name.substr(0, u), axes = u == std::string::npos ? "" : name.substr(u + 1);
-    const int D = p.dimension();
-    auto axis = [&](char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' && D == 3 ? 2 : -1; };
-    bool ok = !base.empty() && p.has_field(base);
-    if (ok && p.field(base).spec.kind == FieldKind::vector && axes.size() == 1 && axis(axes[0]) >= 0)
-      return {base, axis(axes[0])};
-    if (ok && p.field(base).spec.kind == FieldKind::tensor && axes.size() == 2 && axis(axes[0]) >= 0 && axis(axes[1]) >= 0)
-      return {base, axis(axes[0]) * D + axis(axes[1])};
-    throw reduction_error(text, "this scene has no particle field or component '" + name + "'",
-                          {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
   }
 
   // A reduction over no particle (an empty group, nothing passing the filter) writes 0.

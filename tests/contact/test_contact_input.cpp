@@ -44,7 +44,11 @@ std::string scene(const std::string& bodies, const std::string& contact) {
          "[Integrator]\n  type = leapfrog\n[]\n";
 }
 
-const std::string kFloor = "  [floor]\n    type = plane\n    point = '0 0'\n    normal = '0 1'\n    length = 10 mm\n  []\n";
+// The floor plane of the scenes, with extra lines for its block.
+std::string floor_plane(const std::string& extra = "") {
+  return "  [floor]\n    type = plane\n    point = '0 0'\n    normal = '0 1'\n    length = 10 mm\n" + extra + "  []\n";
+}
+const std::string kFloor = floor_plane();
 const std::string kContact =
     "  [floor]\n    type = penalty_mesh\n    bodies = floor\n    psi = 10 N\n    range = 0.2 mm\n  []\n";
 
@@ -91,9 +95,7 @@ TEST(ContactInput, RangeMustBePositive) {
 
 TEST(ContactInput, UnknownMotionListsTheChoices) {
   Result r = run("check",
-                 scene("  [floor]\n    type = plane\n    point = '0 0'\n    normal = '0 1'\n    length = 10 mm\n"
-                       "    motion = rigit\n  []\n",
-                       kContact),
+                 scene(floor_plane("    motion = rigit\n"), kContact),
                  "motion");
   EXPECT_EQ(r.status, 1) << r.log;
   EXPECT_NE(r.log.find("motion"), std::string::npos) << r.log;
@@ -102,16 +104,12 @@ TEST(ContactInput, UnknownMotionListsTheChoices) {
 
 TEST(ContactInput, RigidBodyNeedsMassAndPrescribedNeedsVelocity) {
   Result r = run("check",
-                 scene("  [floor]\n    type = plane\n    point = '0 0'\n    normal = '0 1'\n    length = 10 mm\n"
-                       "    motion = rigid\n    density = 1000 kg/m^3\n  []\n",
-                       kContact),
+                 scene(floor_plane("    motion = rigid\n    density = 1000 kg/m^3\n"), kContact),
                  "open-rigid");
   EXPECT_EQ(r.status, 1) << r.log;
   EXPECT_NE(r.log.find("not closed"), std::string::npos) << r.log;
   r = run("check",
-          scene("  [floor]\n    type = plane\n    point = '0 0'\n    normal = '0 1'\n    length = 10 mm\n"
-                "    motion = prescribed\n  []\n",
-                kContact),
+          scene(floor_plane("    motion = prescribed\n"), kContact),
           "no-velocity");
   EXPECT_EQ(r.status, 1) << r.log;
   EXPECT_NE(r.log.find("needs 'velocity'"), std::string::npos) << r.log;

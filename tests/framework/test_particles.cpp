@@ -48,3 +48,23 @@ TEST(Particles, GroupsByName) {
   EXPECT_EQ(p.find_group("grip"), 1);
   EXPECT_EQ(p.find_group("tool"), -1);
 }
+
+// Fields and components by name, as outputs and criteria name them.
+TEST(Particles, FieldComponentsByName) {
+  Particles p(3);
+  p.add_field(*find_standard_field("stress"));
+  p.add_field(*find_standard_field("von_mises"));
+  EXPECT_EQ(component_field("velocity_x", 3), "velocity");
+  EXPECT_EQ(component_field("stress_xy", 3), "stress");
+  EXPECT_EQ(component_field("von_mises", 3), "von_mises");  // "_mises" is not an axis suffix
+  EXPECT_EQ(component_field("velocity_z", 2), "velocity_z");  // no z axis in 2D
+  auto is = [](FieldComponent c, const std::string& f, int k) { return c.field == f && c.component == k; };
+  EXPECT_TRUE(is(find_component(p, "von_mises"), "von_mises", 0));
+  EXPECT_TRUE(is(find_component(p, "velocity_z"), "velocity", 2));
+  EXPECT_TRUE(is(find_component(p, "stress_yz"), "stress", 1 * 3 + 2));
+  EXPECT_THROW(find_component(p, "velocity"), std::invalid_argument);     // several components
+  EXPECT_THROW(find_component(p, "velocity_xy"), std::invalid_argument);  // a vector has one axis
+  EXPECT_THROW(find_component(p, "strain_x"), std::invalid_argument);     // no such field
+  Particles q(2);
+  EXPECT_THROW(find_component(q, "velocity_z"), std::invalid_argument);
+}

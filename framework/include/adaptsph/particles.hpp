@@ -83,4 +83,20 @@ class ADAPTSPH_API Particles {
   std::vector<std::string> group_names_;
 };
 
+/// A field or one component of it, as outputs and criteria name them: "von_mises", "velocity_x",
+/// "stress_xy" (component = axis, or row * D + column for a tensor; 0 for a scalar).
+struct FieldComponent {
+  std::string field;
+  int component = 0;
+};
+
+/// The field a name refers to, from the name alone ("velocity_x" -> "velocity"): what a module
+/// declares it reads, before any field exists. A name without an axis suffix is its own field.
+ADAPTSPH_API std::string component_field(const std::string& name, int dimension);
+
+/// Resolves a name against the fields present: a field of one component, or a component of a
+/// vector or tensor field. Throws std::invalid_argument saying what is wrong (no such field, a
+/// field of several components named without one).
+ADAPTSPH_API FieldComponent find_component(const Particles& p, const std::string& name);
+
 }  // namespace adaptsph
