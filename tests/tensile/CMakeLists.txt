@@ -9,5 +9,5 @@ add_dependencies(tensile_tests adaptsph adaptsph_geometry adaptsph_conditions ad
 # One thread: on a loaded 2-core machine the OpenMP loops of a 2 700-particle run wait on each
 # other far longer than they compute (a 100 s run took 500 s with two threads).
 gtest_discover_tests(tensile_tests
-  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 1500
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 900
   DISCOVERY_TIMEOUT 60)

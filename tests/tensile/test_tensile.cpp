@@ -59,74 +59,84 @@ void plateau_deviation(const Curve& c, double from, double to, double* dev, doub
   }
 }
 
-// Both runs of the deck, once per test process.
-struct Runs {
-  DeckRun standard, adaptive;
-  Curve standard_curve, adaptive_curve;
+// Each run once per test process (CTest runs each test in its own process).
+struct TensileRun {
+  DeckRun run;
+  Curve curve;
 };
-const Runs& runs() {
-  static const Runs r = [] {
-    Runs x;
-    x.standard = run_deck(kDeck, "tensile-standard", "adaptive=0 strain_end=0.13 Outputs/vtk/interval=1");
-    x.adaptive = run_deck(kDeck, "tensile-adaptive", "adaptive=1 Outputs/vtk/interval=1");
-    x.standard_curve = read_curve(x.standard);
-    x.adaptive_curve = read_curve(x.adaptive);
-    return x;
-  }();
+TensileRun run_tensile(bool adaptive) {
+  TensileRun r;
+  r.run = adaptive ? run_deck(kDeck, "tensile-adaptive", "adaptive=1")
+                   : run_deck(kDeck, "tensile-standard", "adaptive=0");
+  r.curve = read_curve(r.run);
+  return r;
+}
+const TensileRun& standard() {
+  static const TensileRun r = run_tensile(false);
+  return r;
+}
+const TensileRun& adaptive() {
+  static const TensileRun r = run_tensile(true);
   return r;
 }
 
-// Standard SPH comes apart in the neck before 15 %; both runs are on the perfectly plastic path
-// before the neck forms (from 2 yield strains, once sigma_zz has reached sigma_xx / 2, to 3 %).
-TEST(TensileTest, StandardSphFracturesBefore15PercentAndRefinementDelaysIt) {
-  const Runs& r = runs();
-  ASSERT_TRUE(r.standard.status == 0 || r.standard.status == 2) << r.standard.log;
-  const Curve& c = r.standard_curve;
-  ASSERT_GT(c.strain.size(), 20u) << r.standard.log;
+// The plateau: from 2 yield strains (once sigma_zz has reached sigma_xx / 2) until the neck takes
+// the force below the perfectly plastic line; at the deck's grip speed that is after 8 %.
+constexpr double kPlateauFrom = 0.01, kPlateauTo = 0.08;
+
+// Standard SPH comes apart in the neck before 15 %, after following the perfectly plastic path.
+TEST(TensileTest, StandardSphFracturesNumericallyBefore15Percent) {
+  const TensileRun& r = standard();
+  ASSERT_TRUE(r.run.status == 0 || r.run.status == 2) << r.run.log;
+  const Curve& c = r.curve;
+  ASSERT_GT(c.strain.size(), 20u) << r.run.log;
   std::printf("[measured] standard SPH: numerical fracture at engineering strain %.4f (%.0f s)\n", c.fracture_strain,
-              r.standard.seconds);
+              r.run.seconds);
   EXPECT_LT(c.fracture_strain, 0.15);
   double dev = 0, mismatch = 0;
-  plateau_deviation(c, 0.01, std::min(0.03, c.fracture_strain), &dev, &mismatch);
-  std::printf("[measured] standard SPH: plateau 1-3 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
+  plateau_deviation(c, kPlateauFrom, std::min(kPlateauTo, c.fracture_strain), &dev, &mismatch);
+  std::printf("[measured] standard SPH: plateau 1-8 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
               "differ by %.2f %%\n", 100 * dev, 100 * mismatch);
-  EXPECT_LT(dev, 0.05);
-
-  // Refinement in the neck keeps it together longer: the same deck with [Refinement] comes apart
-  // at a strain at least 0.02 later, on the same path before. (One test for both runs: CTest runs
-  // each test in its own process.)
-  ASSERT_TRUE(r.adaptive.status == 0 || r.adaptive.status == 2) << r.adaptive.log;
-  const Curve& s = r.standard_curve;
-  const Curve& a = r.adaptive_curve;
-  ASSERT_GT(a.strain.size(), 20u) << r.adaptive.log;
-  Table t = read_csv(r.adaptive.out / "history.csv");
-  std::printf("[measured] adaptive SPH: %g -> %g particles, numerical fracture at engineering strain %.4f (standard "
-              "%.4f); %.0f s\n",
-              t.column("particles").front(), t.column("particles").back(), a.fracture_strain, s.fracture_strain,
-              r.adaptive.seconds);
-  EXPECT_GT(t.column("particles").back(), t.column("particles").front());  // it did refine
-  EXPECT_GT(a.fracture_strain, s.fracture_strain + 0.02);
-  plateau_deviation(a, 0.01, 0.03, &dev, &mismatch);
-  std::printf("[measured] adaptive SPH: plateau 1-3 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e)\n", 100 * dev);
   EXPECT_LT(dev, 0.05);
 }
 
-// The paper's result: with refinement the strip reaches 15 % with no numerical fracture and stays
-// on the perfectly plastic path. Disabled: the neck still comes apart before 15 %, and the path
-// falls below s_pp from about 3 % as the neck forms (docs/tensile-test.md). Run it with
-// --gtest_also_run_disabled_tests.
-TEST(TensileTest, DISABLED_AdaptiveSphFollowsThePerfectlyPlasticPathTo15Percent) {
-  const Runs& r = runs();
-  const Curve& c = r.adaptive_curve;
-  ASSERT_GT(c.strain.size(), 20u) << r.adaptive.log;
-  EXPECT_EQ(r.adaptive.status, 0);
-  EXPECT_GE(c.strain.back(), 0.15);
-  EXPECT_TRUE(std::isinf(c.fracture_strain)) << "fractured at " << c.fracture_strain;
+// The paper's result: the same deck with refinement in the neck reaches 15 % (the deck runs to
+// 16 %) with no numerical fracture, on the perfectly plastic path over the plateau and on the
+// standard run's path until that one comes apart.
+TEST(TensileTest, AdaptiveSphReaches15PercentWithoutNumericalFracture) {
+  const TensileRun& r = adaptive();
+  const Curve& a = r.curve;
+  ASSERT_EQ(r.run.status, 0) << r.run.log;
+  ASSERT_GT(a.strain.size(), 20u) << r.run.log;
+  Table t = read_csv(r.run.out / "history.csv");
+  std::printf("[measured] adaptive SPH: %g -> %g particles, reached engineering strain %.4f, numerical fracture at "
+              "%.4f (inf: none); %.0f s\n",
+              t.column("particles").front(), t.column("particles").back(), a.strain.back(), a.fracture_strain,
+              r.run.seconds);
+  EXPECT_GT(t.column("particles").back(), t.column("particles").front());  // it did refine
+  EXPECT_GE(a.strain.back(), 0.15);
+  EXPECT_TRUE(std::isinf(a.fracture_strain)) << "fractured at " << a.fracture_strain;
   double dev = 0, mismatch = 0;
-  plateau_deviation(c, 0.01, 0.15, &dev, &mismatch);
-  std::printf("[measured] adaptive SPH: plateau 1-15 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e)\n",
-              100 * dev);
+  plateau_deviation(a, kPlateauFrom, kPlateauTo, &dev, &mismatch);
+  std::printf("[measured] adaptive SPH: plateau 1-8 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
+              "differ by %.2f %%\n", 100 * dev, 100 * mismatch);
   EXPECT_LT(dev, 0.05);
+
+  // Same path as standard SPH until 1 % strain before that one comes apart: within 3 % of s_pp.
+  const Curve& s = standard().curve;
+  ASSERT_GT(s.strain.size(), 20u);
+  double largest = 0.0, upto = s.fracture_strain - 0.01;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < a.strain.size() && a.strain[i] <= upto; ++i) {
+    while (k + 1 < s.strain.size() && s.strain[k + 1] <= a.strain[i]) ++k;  // standard at or before a.strain[i]
+    if (k + 1 >= s.strain.size()) break;
+    const double w = (a.strain[i] - s.strain[k]) / (s.strain[k + 1] - s.strain[k]);
+    const double standard_stress = (1 - w) * s.stress[k] + w * s.stress[k + 1];
+    largest = std::max(largest, std::abs(a.stress[i] - standard_stress) / kPlateau);
+  }
+  std::printf("[measured] adaptive and standard SPH differ by at most %.2f %% of 2 sigma_y / sqrt(3) up to e = %.3f\n",
+              100 * largest, upto);
+  EXPECT_LT(largest, 0.03);
 }
 
 }  // namespace
