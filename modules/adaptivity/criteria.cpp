@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace adaptsph::adaptivity {
 namespace {
@@ -50,13 +51,18 @@ class CoordinationNumberDrop : public RefinementCriterion {
       auto [it, first_seen] = reference_.try_emplace(id[i], count[i]);
       if (!first_seen && count[i] < fraction_ * it->second) wants[i] = 1;
     }
+    // More references than particles: some ids have retired (split parents, merged children).
+    // Forget them, so the map stays as large as the body and a parent's id that a family merge
+    // gives back starts from the merged particle's own count.
+    if (reference_.size() > id.size()) {
+      const std::unordered_set<std::int64_t> alive(id.begin(), id.end());
+      std::erase_if(reference_, [&](const auto& entry) { return !alive.contains(entry.first); });
+    }
   }
 
  private:
   double fraction_;
-  // Keyed by particle id: a split or merge makes new ids (a family merge gives the parent's back,
-  // and with it the parent's reference).
-  mutable std::unordered_map<std::int64_t, int> reference_;
+  mutable std::unordered_map<std::int64_t, int> reference_;  // keyed by particle id
 };
 
 class VonMisesAbove : public RefinementCriterion {
