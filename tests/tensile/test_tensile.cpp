@@ -23,7 +23,7 @@ constexpr double kL = 0.05, kH = 0.0125, kSigmaY = 711e6;
 const double kPlateau = 2.0 / std::sqrt(3.0) * kSigmaY;
 
 struct Curve {
-  std::vector<double> strain, stress, fixed_stress;
+  std::vector<double> strain, stress, fixed_stress, particles;
   double fracture_strain = INFINITY;  // INFINITY: none detected
 };
 
@@ -33,6 +33,7 @@ Curve read_curve(const DeckRun& r) {
   auto d = t.column("Conditions/pull/displacement_x");
   auto f = t.column("Conditions/pull/force_x");
   auto f0 = t.column("Conditions/fixed_grip/force_x");
+  c.particles = t.column("particles");
   double peak = 0.0;
   for (std::size_t k = 0; k < d.size(); ++k) {
     c.strain.push_back(d[k] / kL);
@@ -95,8 +96,8 @@ TEST(TensileTest, StandardSphFracturesNumericallyBefore15Percent) {
   EXPECT_LT(c.fracture_strain, 0.15);
   double dev = 0, mismatch = 0;
   plateau_deviation(c, kPlateauFrom, std::min(kPlateauTo, c.fracture_strain), &dev, &mismatch);
-  std::printf("[measured] standard SPH: plateau 1-8 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
-              "differ by %.2f %%\n", 100 * dev, 100 * mismatch);
+  std::printf("[measured] standard SPH: plateau %g-%g %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
+              "differ by %.2f %%\n", 100 * kPlateauFrom, 100 * kPlateauTo, 100 * dev, 100 * mismatch);
   EXPECT_LT(dev, 0.05);
 }
 
@@ -108,18 +109,16 @@ TEST(TensileTest, AdaptiveSphReaches15PercentWithoutNumericalFracture) {
   const Curve& a = r.curve;
   ASSERT_EQ(r.run.status, 0) << r.run.log;
   ASSERT_GT(a.strain.size(), 20u) << r.run.log;
-  Table t = read_csv(r.run.out / "history.csv");
   std::printf("[measured] adaptive SPH: %g -> %g particles, reached engineering strain %.4f, numerical fracture at "
               "%.4f (inf: none); %.0f s\n",
-              t.column("particles").front(), t.column("particles").back(), a.strain.back(), a.fracture_strain,
-              r.run.seconds);
-  EXPECT_GT(t.column("particles").back(), t.column("particles").front());  // it did refine
+              a.particles.front(), a.particles.back(), a.strain.back(), a.fracture_strain, r.run.seconds);
+  EXPECT_GT(a.particles.back(), a.particles.front());  // it did refine
   EXPECT_GE(a.strain.back(), 0.15);
   EXPECT_TRUE(std::isinf(a.fracture_strain)) << "fractured at " << a.fracture_strain;
   double dev = 0, mismatch = 0;
   plateau_deviation(a, kPlateauFrom, kPlateauTo, &dev, &mismatch);
-  std::printf("[measured] adaptive SPH: plateau 1-8 %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
-              "differ by %.2f %%\n", 100 * dev, 100 * mismatch);
+  std::printf("[measured] adaptive SPH: plateau %g-%g %% within %.2f %% of 2 sigma_y / sqrt(3) / (1 + e), grips "
+              "differ by %.2f %%\n", 100 * kPlateauFrom, 100 * kPlateauTo, 100 * dev, 100 * mismatch);
   EXPECT_LT(dev, 0.05);
 
   // Same path as standard SPH until 1 % strain before that one comes apart: within 3 % of s_pp.
