@@ -40,16 +40,17 @@ void ParticleSelection::resolve(const Particles& p) {
     if (region_ && (*region_)(p.point(i), 0.0) == 0.0) continue;
     ids_.insert(p.id[i]);
   }
-  indexed_size_ = static_cast<std::size_t>(-1);
+  indexed_revision_.reset();
 }
 
 const std::vector<std::size_t>& ParticleSelection::indices(const Particles& p) {
-  if (indexed_size_ != p.size()) {
-    // Particles were inserted or removed since the last look-up: find ours by id again.
+  if (indexed_revision_ != p.revision()) {
+    // Particles were inserted or removed since the last look-up (a step may add as many as it
+    // removes): find ours by id again.
     indices_.clear();
     for (std::size_t i = 0; i < p.size(); ++i)
       if (ids_.count(p.id[i])) indices_.push_back(i);
-    indexed_size_ = p.size();
+    indexed_revision_ = p.revision();
   }
   return indices_;
 }

@@ -1,5 +1,6 @@
 #include <adaptsph/particles.hpp>
 
+#include <atomic>
 #include <stdexcept>
 
 namespace adaptsph {
@@ -36,6 +37,7 @@ const FieldSpec* find_standard_field(const std::string& name) {
 
 Particles::Particles(int dimension) : dimension_(dimension) {
   if (dimension != 2 && dimension != 3) throw std::invalid_argument("particles are 2D or 3D");
+  touch();
   for (const char* core : {"position", "velocity", "mass", "h"}) add_field(*find_standard_field(core));
 }
 
@@ -72,7 +74,13 @@ std::array<double, 3> Particles::point(std::size_t i) const {
   return q;
 }
 
+void Particles::touch() {
+  static std::atomic<std::uint64_t> counter{0};
+  revision_ = ++counter;
+}
+
 std::size_t Particles::append(std::size_t n) {
+  touch();
   std::size_t first = size();
   for (std::size_t i = 0; i < n; ++i) {
     id.push_back(next_id_);
@@ -95,6 +103,7 @@ void Particles::reserve(std::size_t n) {
 
 void Particles::remove(const std::vector<char>& flags) {
   if (flags.size() != size()) throw std::logic_error("Particles::remove: one flag per particle is needed");
+  touch();
   // One pass per array (not per particle over all arrays): each is streamed once.
   std::vector<std::size_t> keep;
   keep.reserve(size());

@@ -49,7 +49,7 @@ class ADAPTSPH_API ParticleSelection {
   std::optional<Expression> region_;
   std::unordered_set<std::int64_t> ids_;
   std::vector<std::size_t> indices_;
-  std::size_t indexed_size_ = static_cast<std::size_t>(-1);
+  std::optional<std::uint64_t> indexed_revision_;  ///< Particles::revision() of indices_
 };
 
 }  // namespace adaptsph

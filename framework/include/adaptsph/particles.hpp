@@ -56,6 +56,10 @@ class ADAPTSPH_API Particles {
   void reserve(std::size_t n);
   /// Removes the particles whose flag is set, keeping the others in order.
   void remove(const std::vector<char>& flags);
+  /// Changes whenever particles are appended or removed (unique across Particles objects), so a
+  /// cached look-up by index knows it must find its particles by id again, even when as many were
+  /// added as removed.
+  std::uint64_t revision() const { return revision_; }
 
   /// Named particle groups (a geometry block's name, a grip); index into group names.
   int group_index(const std::string& name);  ///< adds the name if new
@@ -77,8 +81,11 @@ class ADAPTSPH_API Particles {
   std::unordered_map<std::int64_t, Retired> retired;
 
  private:
+  void touch();
+
   int dimension_;
   std::int64_t next_id_ = 0;
+  std::uint64_t revision_ = 0;
   std::map<std::string, FieldArray> fields_;
   std::vector<std::string> group_names_;
 };
