@@ -481,7 +481,7 @@ void check_finite(const Simulation& sim) {
 
 }  // namespace
 
-RunSummary run(Plan& plan, std::ostream& log) {
+RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   auto wall_start = std::chrono::steady_clock::now();
   Simulation sim(plan.settings, plan.variables);
   sim.set_log(log);
@@ -498,11 +498,15 @@ RunSummary run(Plan& plan, std::ostream& log) {
       if (f.spec.reset_each_step) reset.push_back(&f);
     }
   };
+  auto run_stage = [&](Stage s) {
+    plan.scheduler.run_stage(s, sim);
+    if (observer) observer(s, sim);
+  };
   auto evaluate_forces = [&] {
     for (FieldArray* f : reset) std::fill(f->data.begin(), f->data.end(), 0.0);
     for (Stage s : {Stage::neighbour_search, Stage::density, Stage::equation_of_state, Stage::strength, Stage::damage,
                     Stage::acceleration, Stage::contact})
-      plan.scheduler.run_stage(s, sim);
+      run_stage(s);
   };
   auto finish_all = [&] {
     for (auto& m : plan.modules) m.module->finish(sim);
@@ -521,8 +525,8 @@ RunSummary run(Plan& plan, std::ostream& log) {
     log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
         << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s\n";
     evaluate_forces();
-    plan.scheduler.run_stage(Stage::diagnostics, sim);
-    plan.scheduler.run_stage(Stage::output, sim);
+    run_stage(Stage::diagnostics);
+    run_stage(Stage::output);
     const double end = plan.settings.end_time;
     double first_dt = 0.0;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
@@ -546,17 +550,17 @@ RunSummary run(Plan& plan, std::ostream& log) {
                        "), limited by " + limiter +
                        "; the run is unstable (see the last output for where)");
       sim.dt = std::min(dt, end - sim.time);
-      plan.scheduler.run_stage(Stage::predict, sim);
+      run_stage(Stage::predict);
       evaluate_forces();
-      plan.scheduler.run_stage(Stage::integration, sim);
+      run_stage(Stage::integration);
       sim.time += sim.dt;
       ++sim.step;
       check_finite(sim);
-      plan.scheduler.run_stage(Stage::refinement, sim);
-      plan.scheduler.run_stage(Stage::coarsening, sim);
+      run_stage(Stage::refinement);
+      run_stage(Stage::coarsening);
       if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
-      plan.scheduler.run_stage(Stage::diagnostics, sim);
-      plan.scheduler.run_stage(Stage::output, sim);
+      run_stage(Stage::diagnostics);
+      run_stage(Stage::output);
     }
   } catch (...) {
     finish_all();

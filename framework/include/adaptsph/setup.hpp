@@ -7,6 +7,7 @@
 #include <adaptsph/simulation.hpp>
 
 #include <deque>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -69,8 +70,12 @@ struct RunSummary {
   double wall_seconds = 0.0;
 };
 
+/// Called after each stage of each step (the state as the next stage will see it), for tests and
+/// tools that check invariants along a run; it may not change the particle set.
+using StageObserver = std::function<void(Stage, const Simulation&)>;
+
 /// Runs a plan to its end time. Throws RunError when the state becomes non-finite or the step
 /// cannot be chosen; every module's finish() runs first, so what was written stays readable.
-ADAPTSPH_API RunSummary run(Plan& plan, std::ostream& log);
+ADAPTSPH_API RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer = {});
 
 }  // namespace adaptsph
