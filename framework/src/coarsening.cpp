@@ -34,6 +34,25 @@ double merged_smoothing_length(const Kernel& kernel, double m, double S, double 
 
 }  // namespace
 
+namespace {
+
+// The smoothing length a merged particle needs to keep its constituents' neighbour count: their
+// mass-weighted mean ratio of h to spacing, with the spacing taken as volume^(1/d) (m_i / rho_i,
+// or m_i where there is no density: only the ratio counts).
+double smoothing_length_floor(const std::vector<std::size_t>& set, const double* m, const double* h,
+                              const double* rho, int dim) {
+  double ratio = 0.0, volume = 0.0, mass = 0.0;
+  for (std::size_t i : set) {
+    const double vi = rho ? m[i] / rho[i] : m[i];
+    ratio += m[i] * h[i] / std::pow(vi, 1.0 / dim);
+    volume += vi;
+    mass += m[i];
+  }
+  return ratio / mass * std::pow(volume, 1.0 / dim);
+}
+
+}  // namespace
+
 MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::size_t>>& sets, const Kernel& kernel,
                             const MergeOptions& options) {
   MergeReport report;
@@ -49,24 +68,26 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
     const std::vector<std::size_t>* set;
     double m, h, rho;
     double x[3], v[3];
+    double spread;  ///< 1/2 sum_i m_i |v_i - v|^2, the kinetic energy eq. 31 takes out
     const Particles::Retired* family = nullptr;
     std::int64_t family_id = -1;
   };
   std::vector<Merged> accepted;
   accepted.reserve(sets.size());
   for (const auto& set : sets) {
-    Merged g{&set, 0.0, 0.0, 0.0, {0, 0, 0}, {0, 0, 0}};
-    double volume = 0.0, v_max = 0.0;
+    for (std::size_t i : set)
+      if (i >= p.size() || p.group[i] != p.group[set.front()])
+        throw std::invalid_argument("merge_particles: a set holds particles of different groups (or an index out of "
+                                    "range); merges stay inside one group, and so inside one material");
+    Merged g{&set, 0.0, 0.0, 0.0, {0, 0, 0}, {0, 0, 0}, 0.0};
+    double volume = 0.0;
     for (std::size_t i : set) {
       g.m += m[i];
       if (rho) volume += m[i] / rho[i];
-      double speed2 = 0.0;
       for (int c = 0; c < dim; ++c) {
         g.x[c] += m[i] * x[i * dim + c];
         g.v[c] += m[i] * v[i * dim + c];
-        speed2 += v[i * dim + c] * v[i * dim + c];
       }
-      v_max = std::max(v_max, std::sqrt(speed2));
     }
     for (int c = 0; c < dim; ++c) {
       g.x[c] /= g.m;
@@ -98,36 +119,41 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
         ++report.refused_smoothing_length;
         continue;
       }
+      // Eq. 32 matches the density at the new centre; with a peaked kernel that takes a smaller h
+      // relative to the new spacing than the constituents had, and too few neighbours.
+      const double floor = smoothing_length_floor(set, m, h, rho, dim);
+      if (g.h < floor) {
+        g.h = floor;
+        ++report.smoothing_length_raised;
+      }
     }
 
-    // Eq. 33: sum_i m_i (x_i - x) x (v_i - v), the angular momentum the merge loses.
+    // Eq. 33: sum_i m_i (x_i - x) x (v_i - v), the angular momentum the merge loses; the same in
+    // every frame, and so is the scale it is measured against, m h times a deck speed.
     double dL[3] = {0.0, 0.0, 0.0};
     for (std::size_t i : set) {
       double r[3] = {0, 0, 0}, u[3] = {0, 0, 0};
       for (int c = 0; c < dim; ++c) {
         r[c] = x[i * dim + c] - g.x[c];
         u[c] = v[i * dim + c] - g.v[c];
+        g.spread += 0.5 * m[i] * u[c] * u[c];
       }
       dL[0] += m[i] * (r[1] * u[2] - r[2] * u[1]);
       dL[1] += m[i] * (r[2] * u[0] - r[0] * u[2]);
       dL[2] += m[i] * (r[0] * u[1] - r[1] * u[0]);
     }
-    const double scale = g.m * g.h * v_max;
-    const double error = scale > 0.0 ? std::sqrt(dL[0] * dL[0] + dL[1] * dL[1] + dL[2] * dL[2]) / scale : 0.0;
-    if (error > options.angular_momentum_tolerance) {
+    const double spin_speed = std::sqrt(dL[0] * dL[0] + dL[1] * dL[1] + dL[2] * dL[2]) / (g.m * g.h);
+    if (spin_speed > options.angular_momentum_tolerance) {
       ++report.refused_angular_momentum;
       continue;
     }
-    report.max_angular_momentum_error = std::max(report.max_angular_momentum_error, error);
-    double before = 0.0, spread = 0.0, after = 0.0;
+    report.max_angular_momentum_error = std::max(report.max_angular_momentum_error, spin_speed);
+    double before = 0.0, after = 0.0;
     for (std::size_t i : set)
-      for (int c = 0; c < dim; ++c) {
-        before += 0.5 * m[i] * v[i * dim + c] * v[i * dim + c];
-        spread += 0.5 * m[i] * (v[i * dim + c] - g.v[c]) * (v[i * dim + c] - g.v[c]);
-      }
+      for (int c = 0; c < dim; ++c) before += 0.5 * m[i] * v[i * dim + c] * v[i * dim + c];
     for (int c = 0; c < dim; ++c) after += 0.5 * g.m * g.v[c] * g.v[c];
     report.kinetic_energy_change += after - before;
-    report.velocity_spread_energy += spread;
+    report.velocity_spread_energy += g.spread;
     accepted.push_back(g);
   }
   if (accepted.empty()) return report;
@@ -135,7 +161,8 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
   const std::size_t first = p.append(accepted.size());
   // Append may have moved the arrays.
   std::vector<char> remove(p.size(), 0);
-  const std::set<std::string> own = {"position", "velocity", "mass", "h", "density", "refined_at_step", "imposed"};
+  // Fields with their own rule; every other one is the mass-weighted mean.
+  const std::set<std::string> own = {"position", "velocity", "mass", "h", "density", "refined_at_step", "imposed", "damage"};
   std::vector<FieldArray*> averaged;
   for (const std::string& name : p.field_names())
     if (!own.count(name)) averaged.push_back(&p.field(name));
@@ -145,6 +172,8 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
   double* ph = p.field("h").data.data();
   double* prho = rho ? p.field("density").data.data() : nullptr;
   double* refined_at = p.has_field("refined_at_step") ? p.field("refined_at_step").data.data() : nullptr;
+  double* damage = p.has_field("damage") ? p.field("damage").data.data() : nullptr;
+  double* energy = p.has_field("internal_energy") ? p.field("internal_energy").data.data() : nullptr;
   for (std::size_t k = 0; k < accepted.size(); ++k) {
     const Merged& g = accepted[k];
     const std::size_t j = first + k;
@@ -159,11 +188,15 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
         for (int c = 0; c < f->components; ++c) out[c] += pm[i] * f->at(i)[c];
       for (int c = 0; c < f->components; ++c) out[c] /= g.m;
     }
+    // The kinetic energy of the velocity spread becomes heat: total energy is kept.
+    if (energy) energy[j] += g.spread / g.m;
     std::int32_t level = p.level[g.set->front()];
     double latest = -1.0;
     for (std::size_t i : *g.set) {
       level = std::min(level, p.level[i]);
       if (refined_at) latest = std::max(latest, refined_at[i]);
+      // Damage never heals: the merged particle is as damaged as its most damaged constituent.
+      if (damage) damage[j] = std::max(damage[j], damage[i]);
       remove[i] = 1;
     }
     if (refined_at) refined_at[j] = latest;
@@ -174,6 +207,9 @@ MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::siz
       p.origin[j] = g.family->origin;
       p.retired.erase(g.family_id);
       ++report.families_restored;
+    } else {
+      // A child merged outside its family: that family can never be restored.
+      for (std::size_t i : *g.set) p.retired.erase(p.origin[i]);
     }
     report.merged += g.set->size();
   }
@@ -186,7 +222,8 @@ const Schema& coarsening_schema() {
   static const Schema s = [] {
     Schema s("framework", "Coarsening",
              "Adaptive coarsening (paper Sect. 3.2): particles the criteria mark are merged in sets the strategy "
-             "chooses. Particles whose motion a condition imposes are never merged.");
+             "chooses, each inside one group. Particles whose motion a condition imposes, and particles more damaged "
+             "than max_damage, are never merged.");
     s.choice("combine", {"any", "all"}, "merge where any criterion asks, or only where all of them do").optional("any");
     add_groups_param(s, "that may be merged");
     s.integer("min_level", "no merge makes a particle of a lower level: -1 lets an original particle be merged once "
@@ -198,11 +235,18 @@ const Schema& coarsening_schema() {
                                             "(paper Table 1: 5)")
         .optional("5")
         .at_least(0);
-    s.real("angular_momentum_tolerance", dim::none,
-           "eq. 33, relative: refuse a merge that loses more angular momentum than this fraction of m h max|v_i| of "
-           "the merged particle")
-        .optional("1e-3")
+    s.real("angular_momentum_tolerance", dim::velocity,
+           "eq. 33: refuse a merge that loses more angular momentum |dL| than m h times this speed (m, h: the merged "
+           "particle's), i.e. a set spinning faster than this one smoothing length from its centre; the same in "
+           "every frame")
+        .optional("1e-3 m/s")
         .above(0);
+    s.real("max_damage", dim::none,
+           "particles more damaged than this are never merged (a crack stays a crack); 0 merges undamaged material "
+           "only")
+        .optional("0")
+        .at_least(0)
+        .at_most(1);
     s.real("newton_tolerance", dim::none, "relative tolerance on h of the Newton-Raphson solution of eq. 32")
         .optional("1e-6")
         .above(0)
@@ -227,6 +271,7 @@ class Coarsening : public Module {
     min_steps_ = params.integer("min_steps_since_refinement");
     every_ = params.integer("every");
     options_.angular_momentum_tolerance = params.real("angular_momentum_tolerance");
+    max_damage_ = params.real("max_damage");
     options_.newton_tolerance = params.real("newton_tolerance");
     options_.newton_iterations = static_cast<int>(params.integer("newton_iterations"));
   }
@@ -260,21 +305,28 @@ class Coarsening : public Module {
     }
     const double* imposed = p.has_field("imposed") ? p.field("imposed").data.data() : nullptr;
     const double* refined_at = p.has_field("refined_at_step") ? p.field("refined_at_step").data.data() : nullptr;
+    const double* damage = p.has_field("damage") ? p.field("damage").data.data() : nullptr;
     for (std::size_t i = 0; i < n; ++i) {
       if (!eligible[i]) continue;
-      bool recent = refined_at && p.level[i] > 0 && static_cast<double>(sim.step) - refined_at[i] < static_cast<double>(min_steps_);
-      if (!groups_.contains(p.group[i]) || (imposed && imposed[i] != 0.0) || recent || p.level[i] - 1 < min_level_)
+      // Made by refinement at any level (children of merged particles are level 0): origin is the parent.
+      const bool child = p.origin[i] != p.id[i];
+      const bool recent =
+          refined_at && child && static_cast<double>(sim.step) - refined_at[i] < static_cast<double>(min_steps_);
+      const bool failing = damage && !(damage[i] <= max_damage_);
+      if (!groups_.contains(p.group[i]) || (imposed && imposed[i] != 0.0) || recent || failing ||
+          p.level[i] - 1 < min_level_)
         eligible[i] = 0;
     }
     auto sets = strategy_.group(sim, eligible);
-    check(sets, eligible);
+    check(p, sets, eligible);
     options_.step = sim.step;
     publish(sim, merge_particles(p, sets, *sim.kernel(), options_));
   }
 
  private:
   // A strategy is a plugin: hold it to its contract rather than corrupt the particles.
-  void check(const std::vector<std::vector<std::size_t>>& sets, const std::vector<char>& eligible) const {
+  void check(const Particles& p, const std::vector<std::vector<std::size_t>>& sets,
+             const std::vector<char>& eligible) const {
     std::vector<char> used(eligible.size(), 0);
     for (const auto& set : sets) {
       if (set.size() < 2) throw RunError("coarsening strategy returned a set of fewer than 2 particles");
@@ -282,15 +334,24 @@ class Coarsening : public Module {
         if (i >= eligible.size() || !eligible[i] || used[i])
           throw RunError("coarsening strategy returned particle index " + std::to_string(i) +
                          (i >= eligible.size() ? ", out of range" : !eligible[i] ? ", which may not be merged" : " twice"));
+        if (p.group[i] != p.group[set.front()])
+          throw RunError("coarsening strategy returned a set that spans the groups '" + group_name(p, set.front()) +
+                         "' and '" + group_name(p, i) + "'; merges stay inside one group");
         used[i] = 1;
       }
     }
+  }
+
+  static std::string group_name(const Particles& p, std::size_t i) {
+    const auto g = static_cast<std::size_t>(p.group[i]);
+    return g < p.group_names().size() ? p.group_names()[g] : "#" + std::to_string(g);
   }
 
   void publish(Simulation& sim, const MergeReport& r) {
     totals_.merges += r.merges;
     totals_.refused_angular_momentum += r.refused_angular_momentum;
     totals_.refused_smoothing_length += r.refused_smoothing_length;
+    totals_.smoothing_length_raised += r.smoothing_length_raised;
     totals_.families_restored += r.families_restored;
     totals_.kinetic_energy_change += r.kinetic_energy_change;
     totals_.velocity_spread_energy += r.velocity_spread_energy;
@@ -304,6 +365,7 @@ class Coarsening : public Module {
     sim.monitors["coarsening/families_restored_total"] = static_cast<double>(totals_.families_restored);
     sim.monitors["coarsening/refused_angular_momentum_total"] = static_cast<double>(totals_.refused_angular_momentum);
     sim.monitors["coarsening/refused_smoothing_length_total"] = static_cast<double>(totals_.refused_smoothing_length);
+    sim.monitors["coarsening/smoothing_length_raised_total"] = static_cast<double>(totals_.smoothing_length_raised);
   }
 
   const Params& params_;
@@ -313,6 +375,7 @@ class Coarsening : public Module {
   bool all_ = false;
   int min_level_ = -1;
   long long min_steps_ = 5, every_ = 1;
+  double max_damage_ = 0.0;
   MergeOptions options_;
   MergeReport totals_;
 };

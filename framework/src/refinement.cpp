@@ -41,7 +41,9 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
       for (int d = 0; d < dim; ++d) xc[d] = x[a * dim + d] + h[a] * pattern.offsets[c][d];
       if (!has_density && !interpolate_velocity) continue;
       double mass_sum = 0.0, volume_sum = 0.0, mv[3] = {0.0, 0.0, 0.0};
+      // Only the parent's own group, so its material: at an interface densities must not blend.
       auto add = [&](std::size_t j) {
+        if (p.group[j] != p.group[a]) return;
         double r2 = 0.0;
         for (int d = 0; d < dim; ++d) r2 += (xc[d] - x[j * dim + d]) * (xc[d] - x[j * dim + d]);
         double w = kernel.value(std::sqrt(r2), h[j]);

@@ -85,29 +85,36 @@ double distance2(const Particles& p, std::size_t i, std::size_t j) {
   return r2;
 }
 
-// Greedy, in index order: each free marked particle takes its nearest free marked neighbours up
-// to N - 1 (those of its own family first when `same_origin_first`). `used` marks the particles
-// already in a set.
+// Greedy, in index order: each free marked particle takes its nearest free marked neighbours of
+// its own group up to N - 1 (those of its own family first when `same_origin_first`). `used`
+// marks the particles already in a set.
 void nearest_neighbour_sets(const Simulation& sim, const std::vector<char>& eligible, std::size_t N,
                             bool same_origin_first, std::vector<char>& used,
                             std::vector<std::vector<std::size_t>>& sets) {
   const Particles& p = sim.particles;
-  std::vector<std::pair<double, std::uint32_t>> candidates;
+  // (foreign family, distance^2, index): a foreign family sorts after every member of the own
+  // one, and by distance among themselves.
+  struct Candidate {
+    bool foreign;
+    double r2;
+    std::uint32_t j;
+    bool operator<(const Candidate& o) const {
+      return foreign != o.foreign ? o.foreign : r2 != o.r2 ? r2 < o.r2 : j < o.j;
+    }
+  };
+  std::vector<Candidate> candidates;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!eligible[i] || used[i]) continue;
     candidates.clear();
     for (std::uint32_t j : sim.neighbours.of(i)) {
-      if (!eligible[j] || used[j]) continue;
-      // A foreign family sorts after every member of the own one.
-      double key = distance2(p, i, j);
-      if (same_origin_first && p.origin[j] != p.origin[i]) key += 1e300;
-      candidates.emplace_back(key, j);
+      if (!eligible[j] || used[j] || p.group[j] != p.group[i]) continue;
+      candidates.push_back({same_origin_first && p.origin[j] != p.origin[i], distance2(p, i, j), j});
     }
     if (candidates.empty()) continue;
     const std::size_t take = std::min(N - 1, candidates.size());
     std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take), candidates.end());
     std::vector<std::size_t> set = {i};
-    for (std::size_t k = 0; k < take; ++k) set.push_back(candidates[k].second);
+    for (std::size_t k = 0; k < take; ++k) set.push_back(candidates[k].j);
     for (std::size_t j : set) used[j] = 1;
     sets.push_back(std::move(set));
   }
@@ -141,7 +148,8 @@ class FamilyStrategy : public CoarseningStrategy {
     std::unordered_map<std::int64_t, std::vector<std::size_t>> families;
     std::unordered_map<std::int64_t, std::size_t> present;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.level[i] <= 0 || !p.retired.count(p.origin[i])) continue;
+      // Children at any level: those of a merged particle are level 0.
+      if (p.origin[i] == p.id[i] || !p.retired.count(p.origin[i])) continue;
       ++present[p.origin[i]];
       if (eligible[i]) families[p.origin[i]].push_back(i);
     }
@@ -169,16 +177,28 @@ class FamilyStrategy : public CoarseningStrategy {
 class AreaStrategy : public CoarseningStrategy {
  public:
   explicit AreaStrategy(const ModuleArgs& a)
-      : N_(merge_size(a)), box_(a.params.real("box_size")), dynamic_(a.params.string("division") == "dynamic") {}
+      : N_(merge_size(a)), box_(a.params.real("box_size")), dynamic_(a.params.string("division") == "dynamic"),
+        box_where_(a.params.where("box_size")) {}
   void declare(ModuleDeclaration& d) const override { d.uses_neighbours(); }
+
+  // Overlapping boxes are at most 2 sqrt(d) box_size max(h) apart; the neighbour list holds every
+  // pair closer than support max(h). A larger box would link particles the list cannot see.
+  void setup(Simulation& sim) override {
+    const double support = sim.kernel()->support(), limit = support / (2.0 * std::sqrt(sim.dimension()));
+    if (box_ > limit)
+      throw InputError(box_where_, "coarsening_strategy/area: box_size = " + std::to_string(box_) +
+                                       " links particles farther apart than the kernel support (" +
+                                       std::to_string(support) + " h) in " + std::to_string(sim.dimension()) + "D",
+                       {"use box_size <= support / (2 sqrt(d)) = " + std::to_string(limit)});
+  }
 
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();
     const double* x = p.field("position").data.data();
     const double* h = p.field("h").data.data();
-    // Union-find over the marked particles whose boxes overlap. Boxes reach box_size h <= h, so
-    // overlapping pairs are closer than 2 max(h) and in the neighbour list.
+    // Union-find over the marked particles of one group whose boxes overlap (setup checked that
+    // such pairs are in the neighbour list).
     std::vector<std::size_t> parent(p.size());
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](std::size_t i) {
@@ -188,7 +208,7 @@ class AreaStrategy : public CoarseningStrategy {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!eligible[i]) continue;
       for (std::uint32_t j : sim.neighbours.of(i)) {
-        if (j <= i || !eligible[j]) continue;
+        if (j <= i || !eligible[j] || p.group[j] != p.group[i]) continue;
         bool overlap = true;
         for (int d = 0; d < dim; ++d) overlap = overlap && std::abs(x[i * dim + d] - x[j * dim + d]) < box_ * (h[i] + h[j]);
         if (overlap) parent[find(i)] = find(j);
@@ -288,6 +308,7 @@ class AreaStrategy : public CoarseningStrategy {
   std::size_t N_;
   double box_;
   bool dynamic_;
+  SourceLocation box_where_;
 };
 
 void add_merge_size(Schema& s) {

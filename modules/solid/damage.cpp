@@ -4,7 +4,9 @@
 // The strength model keeps integrating the undamaged deviator; the damaged one is what the momentum
 // equation and the outputs see. So at the damage stage the undamaged deviator is kept in
 // 'intact_stress' and 'stress' is scaled; before the next strength stage 'stress' is put back.
-// Particles with D = 0 skip both copies. Compressive pressure is never scaled: a fully damaged
+// 'intact_stress' is kept for every particle of the material, D = 0 included, so that a merge of
+// damaged and intact particles averages undamaged deviators only; particles with D = 0 skip the
+// restore. Compressive pressure is never scaled: a fully damaged
 // particle (D = 1) keeps only its compressive pressure, and no tension and no deviatoric stress.
 #include "solid.hpp"
 
@@ -83,12 +85,12 @@ class Damage : public Module {
     double* vm = p.field("von_mises").data.data();
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
-      if (!(D[i] > 0.0) || !groups_.contains(p.group[i])) continue;
+      if (!groups_.contains(p.group[i])) continue;
+      // Kept for intact particles too: a merge averages it over its constituents, damaged or not.
+      std::copy(S + i * k, S + (i + 1) * k, intact + i * k);
+      if (!(D[i] > 0.0)) continue;
       const double keep = 1.0 - D[i];
-      for (std::size_t c = 0; c < k; ++c) {
-        intact[i * k + c] = S[i * k + c];
-        S[i * k + c] *= keep;
-      }
+      for (std::size_t c = 0; c < k; ++c) S[i * k + c] *= keep;
       if (pr[i] < 0.0) pr[i] *= keep;
       vm[i] *= keep;
     }

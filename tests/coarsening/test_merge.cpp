@@ -94,7 +94,7 @@ std::unique_ptr<Simulation> body(int dim, int n) {
 }
 
 struct Totals {
-  long double mass = 0, energy = 0, volume = 0;
+  long double mass = 0, energy = 0, volume = 0;  ///< energy: kinetic plus internal
   long double momentum[3] = {0, 0, 0}, angular[3] = {0, 0, 0};
 };
 Totals totals(const Particles& p) {
@@ -107,7 +107,7 @@ Totals totals(const Particles& p) {
       v[d] = p.field("velocity").at(i)[d];
     }
     t.mass += m;
-    t.energy += m * p.field("internal_energy").data[i];
+    t.energy += m * p.field("internal_energy").data[i] + 0.5L * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     t.volume += m / p.field("density").data[i];
     for (int d = 0; d < 3; ++d) t.momentum[d] += m * v[d];
     t.angular[0] += m * (x[1] * v[2] - x[2] * v[1]);
@@ -194,11 +194,11 @@ void check_neighbour_merge(int dim) {
     }
   }
   MergeOptions o;
-  o.angular_momentum_tolerance = 0.05;
+  o.angular_momentum_tolerance = 0.05;  // m/s: the lattice spins at 50 rad/s
   MergeReport r = merge_particles(p, sets, *sim.kernel(), o);
   const Totals after = totals(p);
   std::printf("[measured] %dD neighbour merge: %zu sets, %zu accepted, %zu refused (angular momentum), max error %.2e; "
-              "mass %.1e, momentum %.1e, internal energy %.1e, volume %.1e, angular momentum %.1e (relative change)\n",
+              "mass %.1e, momentum %.1e, total energy %.1e, volume %.1e, angular momentum %.1e (relative change)\n",
               dim, sets.size(), r.merges, r.refused_angular_momentum, r.max_angular_momentum_error, rel(after.mass, before.mass),
               rel3(after.momentum, before.momentum), rel(after.energy, before.energy), rel(after.volume, before.volume),
               rel3(after.angular, before.angular));
@@ -206,7 +206,8 @@ void check_neighbour_merge(int dim) {
   EXPECT_EQ(p.size(), n0 - r.merged + r.merges);
   EXPECT_LT(rel(after.mass, before.mass), 1e-15);
   EXPECT_LT(rel3(after.momentum, before.momentum), 1e-15);
-  EXPECT_LT(rel(after.energy, before.energy), 1e-15) << "specific energy is mass-weighted: its total is kept";
+  EXPECT_LT(rel(after.energy, before.energy), 1e-15)
+      << "the velocity spread's kinetic energy goes into the internal energy: the total is kept";
   EXPECT_LT(rel(after.volume, before.volume), 1e-15) << "the merged density keeps the constituents' volume";
   EXPECT_LE(r.max_angular_momentum_error, o.angular_momentum_tolerance);
   const std::set<std::int64_t> ids(p.id.begin(), p.id.end());
@@ -223,11 +224,15 @@ TEST(Merge, NeighbourMergesConserveMassMomentumEnergyAndVolume3D) { check_neighb
 TEST(Merge, SmoothingLengthSolvesEq32) {
   // m W(0, h) = S has the closed form h = (m sigma w(0) / S)^(1/d), against which Newton's
   // answer is checked to its tolerance.
-  for (int dim : {2, 3}) {
+  // A compact set (where the floor wins) and two particles two spacings apart (where eq. 32 does).
+  for (int dim : {2, 3})
+    for (int spread : {0, 1}) {
     auto made = body(dim, 6);
-  Simulation& sim = *made;
+    Simulation& sim = *made;
     Particles& p = sim.particles;
-    std::vector<std::size_t> set = {0, 1, static_cast<std::size_t>(dim == 2 ? 6 : 36)};
+    const std::size_t along = dim == 2 ? 1 : 6;  // index step of one spacing along y
+    std::vector<std::size_t> set = spread ? std::vector<std::size_t>{0, 2 * along}
+                                          : std::vector<std::size_t>{0, along, static_cast<std::size_t>(dim == 2 ? 6 : 36)};
     double m = 0, x[3] = {0, 0, 0};
     for (std::size_t i : set) {
       m += p.field("mass").data[i];
@@ -241,13 +246,23 @@ TEST(Merge, SmoothingLengthSolvesEq32) {
       S += p.field("mass").data[i] * sim.kernel()->value(std::sqrt(r2), p.field("h").data[i]);
     }
     const double closed = std::pow(m * sim.kernel()->value(0.0, 1.0) / S, 1.0 / dim);
+    // The floor that keeps the constituents' ratio of h to spacing, volume^(1/d).
+    double ratio = 0, volume = 0;
+    for (std::size_t i : set) {
+      const double vi = p.field("mass").data[i] / p.field("density").data[i];
+      ratio += p.field("mass").data[i] * p.field("h").data[i] / std::pow(vi, 1.0 / dim);
+      volume += vi;
+    }
+    const double floor = ratio / m * std::pow(volume, 1.0 / dim);
     MergeOptions o;
     o.angular_momentum_tolerance = 1.0;  // the body spins; only eq. 32 is under test here
     MergeReport r = merge_particles(p, {set}, *sim.kernel(), o);
     ASSERT_EQ(r.merges, 1u);
     const double h = p.field("h").data.back();
-    std::printf("[measured] %dD eq. 32: Newton h %.9e, closed form %.9e\n", dim, h, closed);
-    EXPECT_NEAR(h / closed, 1.0, 2e-6);
+    std::printf("[measured] %dD eq. 32: h %.9e, closed form %.9e, neighbour-keeping floor %.9e\n", dim, h, closed,
+                floor);
+    EXPECT_NEAR(h / std::max(closed, floor), 1.0, 2e-6);
+    EXPECT_EQ(r.smoothing_length_raised, closed < floor ? 1u : 0u);
   }
 }
 

@@ -30,10 +30,10 @@ class ADAPTSPH_API CoarseningStrategy : public Module {
 };
 
 struct MergeOptions {
-  /// Eq. 33, made relative: a merge is refused when
-  ///   |sum_i m_i x_i x v_i - m x x v| > tolerance * m h max_i |v_i|
-  /// (m, x, v, h: the merged particle's), the angular momentum of the merged mass moving at the
-  /// fastest constituent's speed at a lever arm of one smoothing length.
+  /// Eq. 33 with a scale: a merge is refused when the angular momentum it loses,
+  ///   |dL| = |sum_i m_i (x_i - x) x (v_i - v)|,
+  /// exceeds m h times this speed (m/s; m, x, v, h: the merged particle's): the set spins faster
+  /// than this one smoothing length from its centre. dL and the scale are the same in every frame.
   double angular_momentum_tolerance = 1e-3;
   double newton_tolerance = 1e-6;  ///< on h, relative (paper Table 1)
   int newton_iterations = 20;      ///< paper Table 1
@@ -46,9 +46,11 @@ struct MergeReport {
   std::size_t families_restored = 0;  ///< merges that gave back a refined parent exactly
   std::size_t refused_angular_momentum = 0;
   std::size_t refused_smoothing_length = 0;  ///< eq. 32 had no root or Newton did not converge
-  double max_angular_momentum_error = 0.0;   ///< of the accepted merges, relative as above
+  std::size_t smoothing_length_raised = 0;   ///< eq. 32 gave less than the neighbour-keeping floor
+  double max_angular_momentum_error = 0.0;   ///< of the accepted merges, |dL| / (m h) in m/s
   /// Kinetic energy after minus before, over the accepted merges, summed particle by particle;
-  /// by eq. 31 it is minus the energy of the velocity spread, 1/2 sum_i m_i |v_i - v|^2.
+  /// by eq. 31 it is minus the energy of the velocity spread, 1/2 sum_i m_i |v_i - v|^2, which
+  /// goes into the merged particle's internal energy.
   double kinetic_energy_change = 0.0;
   double velocity_spread_energy = 0.0;
 };
@@ -56,12 +58,19 @@ struct MergeReport {
 /// Merges each set into one particle:
 ///   m = sum m_i (eq. 30), x = sum m_i x_i / m, v = sum m_i v_i / m (eq. 31),
 ///   h: the root of m W(0, h) = sum_i m_i W(x - x_i, h_i) (eq. 32) by Newton-Raphson on ln h,
+///     raised where needed to the constituents' mass-weighted mean ratio of h to spacing
+///     (spacing = volume^(1/d)), so the merged particle keeps their neighbour count,
 ///   density: m / sum_i (m_i / rho_i) (the constituents' volume is kept),
+///   internal_energy: the mass-weighted mean plus the kinetic energy of the velocity spread,
+///     1/2 sum_i m_i |v_i - v|^2 / m, so the total energy is kept,
+///   damage: the largest of the constituents' (damage never heals),
 ///   every other field: the mass-weighted mean (exact for the totals of specific quantities such
 ///   as the internal energy), `refined_at_step` the latest of the constituents'.
 /// A set that is one whole family of fresh children (all present, same origin and level) gives
 /// back its parent: its id, origin, level and h as they were before the split. Other merges get a
-/// fresh id, origin = own id and level = min_i level_i - 1.
+/// fresh id, origin = own id and level = min_i level_i - 1; the families of their constituents can
+/// no longer be restored and leave Particles::retired. Every set must lie inside one group (throws
+/// std::invalid_argument otherwise): a material is a set of groups, so a merge never mixes two.
 ADAPTSPH_API MergeReport merge_particles(Particles& particles, const std::vector<std::vector<std::size_t>>& sets,
                                          const Kernel& kernel, const MergeOptions& options);
 

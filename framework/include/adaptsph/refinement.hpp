@@ -101,7 +101,8 @@ struct SplitOptions {
 ///   origin_c = id_p (the family, for coarsening), refined_at_step_c = options.step.
 /// The density, when the particles have one, is the Shepard-normalised SPH interpolation
 ///   rho_c = sum_j m_j W(x_c - x_j, h_j) / sum_j (m_j / rho_j) W(x_c - x_j, h_j)
-/// over the parent and its neighbours before the split (exact for a uniform density). Every other
+/// over the parent and its neighbours of the same group (so of the same material) before the split
+/// (exact for a uniform density). Every other
 /// field (stress, plastic strain, damage, temperature, specific energies, a plugin's fields) is
 /// copied from the parent: they are intensive. Parents are removed; children get fresh ids, and
 /// each parent's origin and h are kept in Particles::retired so a family merge can restore it.
