@@ -28,6 +28,7 @@ add_subdirectory(sdk)        # install + out-of-tree plugin
 add_subdirectory(patterns)     # refinement patterns: offsets, optimised masses, the pattern tool
 add_subdirectory(refinement)   # the refinement driver: criteria, child state, conservation
 add_subdirectory(coarsening)   # merging: conservation, eq. 32, family restore, strategies, whole runs
+add_subdirectory(adaptivity)   # rules adaptivity keeps (groups, damage, energy, identity) and the randomised invariants
 add_subdirectory(tensile_conservation) # the paper's modified tensile test: conservation, Figs. 5b and 6 (label: physics)
 add_subdirectory(johnson_cook) # Johnson-Cook flow stress and damage, adiabatic heating
 add_subdirectory(contact)      # triangle meshes, rigid bodies, penalty contact
