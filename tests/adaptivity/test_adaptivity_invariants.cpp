@@ -12,8 +12,8 @@
 //   across refinement + coarsening: mass, mass per group, linear momentum and total energy
 //     (kinetic + internal) to round-off; angular momentum within what eq. 33 admits
 //     (tolerance * sum m_j h_j of the merged particles) plus round-off; the imposed particles are
-//     all there, untouched; damage never decreases (surviving particles keep theirs, the mass-
-//     weighted total does not fall); every field finite; every merged particle has at least as
+//     all there, untouched; damage never decreases (surviving particles keep theirs, neither the
+//     mass-weighted total nor the mass at D >= 0.05, 0.5, 1 falls); every field finite; every merged particle has at least as
 //     many neighbours inside its support as the fewest any particle of the initial lattice had.
 // A merge across groups would move mass between groups, so the per-group mass catches it.
 //
@@ -160,8 +160,11 @@ std::string deck(const Sequence& q) {
   return s.str();
 }
 
+const double kDamageLevels[] = {0.05, 0.5, 1.0};
+
 struct Totals {
   long double mass = 0, energy = 0, energy_scale = 0, damage = 0, momentum_scale = 0, angular_scale = 0;
+  long double damaged_mass[3] = {0, 0, 0};  ///< mass at D >= each of kDamageLevels
   long double momentum[3] = {0, 0, 0}, angular[3] = {0, 0, 0};
   std::map<int, long double> group_mass;
 };
@@ -186,6 +189,7 @@ Totals totals(const Particles& p) {
     t.energy += m * (e[i] + 0.5L * v2);
     t.energy_scale += m * (std::abs(e[i]) + 0.5L * v2);
     t.damage += m * dmg[i];
+    for (int k = 0; k < 3; ++k) t.damaged_mass[k] += dmg[i] >= kDamageLevels[k] ? m : 0;
     t.momentum_scale += m * std::sqrt(v2);
     t.angular_scale += m * std::sqrt(v2) * std::sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]);
     for (int d = 0; d < 3; ++d) t.momentum[d] += m * V[d];
@@ -337,6 +341,10 @@ void run_sequence(const Sequence& q, Findings& found) {
         fail(sim, "particle " + std::to_string(p.id[i]) + " lost damage");
     }
     if (after.damage < before.damage * (1 - 1e-12L)) fail(sim, "the mass-weighted damage decreased");
+    // Averaging would keep the mass-weighted total; it is the mass at each damage level that shows healing.
+    for (int k = 0; k < 3; ++k)
+      if (after.damaged_mass[k] < before.damaged_mass[k] * (1 - 1e-12L))
+        fail(sim, "less mass is at D >= " + sci(kDamageLevels[k]) + " than before: a merge healed damage");
     // Every field finite.
     for (const std::string& name : p.field_names())
       for (double v : p.field(name).data)
