@@ -13,8 +13,9 @@
 //     (kinetic + internal) to round-off; angular momentum within what eq. 33 admits
 //     (tolerance * sum m_j h_j of the merged particles) plus round-off; the imposed particles are
 //     all there, untouched; damage never decreases (surviving particles keep theirs, neither the
-//     mass-weighted total nor the mass at D >= 0.05, 0.5, 1 falls); every field finite; every merged particle has at least as
-//     many neighbours inside its support as the fewest any particle of the initial lattice had.
+//     mass-weighted total nor the mass at D >= 0.05, 0.5, 1 falls); every field finite; every
+//     merged particle has at least as many interaction partners (support * max(h_i, h_j)) as the
+//     fewest any particle of the initial lattice had.
 // A merge across groups would move mass between groups, so the per-group mass catches it.
 //
 // ADAPTSPH_INVARIANT_SEQUENCES sets the number of sequences (default: a few seconds' worth);
@@ -215,11 +216,15 @@ double dist2(const Particles& p, std::size_t i, std::size_t j) {
   return r2;
 }
 
+// Interaction partners of i: |x_i - x_j| < support * max(h_i, h_j), the pairs the SPH sums see (a
+// small particle among large ones is inside their supports even where they are outside its own).
 int coordination(const Particles& p, std::size_t i, double support) {
-  const double reach = support * p.field("h").data[i] * (1 - 1e-9);
+  const double* h = p.field("h").data.data();
   int n = 0;
-  for (std::size_t j = 0; j < p.size(); ++j)
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const double reach = support * std::max(h[i], h[j]) * (1 - 1e-9);
     if (j != i && dist2(p, i, j) < reach * reach) ++n;
+  }
   return n;
 }
 
