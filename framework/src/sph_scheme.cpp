@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace adaptsph {
@@ -15,7 +16,9 @@ namespace adaptsph {
 const Schema& sph_schema() {
   static const Schema s = [] {
     Schema s("framework", "SPH", "Options of the SPH scheme for continua; each is off unless set.");
-    s.real("cfl", dim::none, "time step factor: dt = cfl * min(h / (c + |v|), sqrt(h / |a|))")
+    s.real("cfl", dim::none,
+           "time step factor: dt = cfl * min(h / (c + |v| + 0.6 (alpha c + beta max_j mu_ij)), h / (4.5 zeta c), "
+           "sqrt(h / |a|)), alpha, beta the artificial viscosity, zeta the hourglass control")
         .optional("0.3")
         .above(0)
         .at_most(1);
@@ -250,7 +253,11 @@ class Momentum : public Module {
       compute<3>(sim);
   }
 
-  // CFL on the sound speed and an acceleration criterion, from the state of the last step.
+  // CFL on a signal speed, a diffusive limit and an acceleration criterion, from the state of the last
+  // step. The artificial viscosity adds kVisc (alpha c + beta max_j |mu_ij|) to c + |v| (Monaghan 1992,
+  // Sect. 10). The hourglass viscosity nu = zeta c h acts on the zero-energy modes, which have almost
+  // no stiffness, so it is a limit of its own, dt <= h^2 / (kHourglass nu) (as for physical viscosity,
+  // Morris et al. 1997). The coefficients are measured (docs/solid-mechanics.md, the time step).
   double stable_time_step(const Simulation& sim) const override {
     const Particles& p = sim.particles;
     const int D = p.dimension();
@@ -258,8 +265,12 @@ class Momentum : public Module {
     const double* a = p.field("acceleration").data.data();
     const double* h = p.field("h").data.data();
     const double* c = p.field("sound_speed").data.data();
-    double dt = std::numeric_limits<double>::infinity();
     const std::size_t n = p.size();
+    // mu from the last force evaluation; if refinement or merging changed the particles since, the
+    // largest of all stands for each.
+    const bool same = mu_ids_ == p.id;
+    const double mu_all = mu_max_.empty() ? 0.0 : *std::max_element(mu_max_.begin(), mu_max_.end());
+    double dt = std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(min : dt) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       double v2 = 0, a2 = 0;
@@ -267,8 +278,11 @@ class Momentum : public Module {
         v2 += v[i * D + k] * v[i * D + k];
         a2 += a[i * D + k] * a[i * D + k];
       }
-      double speed = c[i] + std::sqrt(v2);
+      const double mu = beta_ > 0 ? (same ? mu_max_[i] : mu_all) : 0.0;
+      const double speed = c[i] + std::sqrt(v2) + kVisc * (alpha_ * c[i] + beta_ * mu);
+      const double diffusion = kHourglass * hourglass_ * c[i];
       if (speed > 0) dt = std::min(dt, cfl_ * h[i] / speed);
+      if (diffusion > 0) dt = std::min(dt, cfl_ * h[i] / diffusion);
       if (a2 > 0) dt = std::min(dt, cfl_ * std::sqrt(h[i] / std::sqrt(a2)));
     }
     return dt;
@@ -302,6 +316,8 @@ class Momentum : public Module {
     const double* correction = correct_ ? p.field("kernel_correction").data.data() : nullptr;
     artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
     spacing_.assign(eps_ > 0 ? n : 0, 0.0);
+    mu_max_.assign(beta_ > 0 ? n : 0, 0.0);  // max_j |mu_ij| of each particle, for the time step
+    if (beta_ > 0) mu_ids_ = p.id;
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Matrix<double, D, D> s = Eigen::Matrix<double, D, D>::Identity() * -pr[i];  // eq. 5
@@ -335,7 +351,7 @@ class Momentum : public Module {
       double ai[D] = {};
       // The heat the viscous pair forces make: each pair's dissipated work, half to each particle,
       // so that kinetic + internal energy is kept (Monaghan 1992, eq. 4.3).
-      double heating = 0.0;
+      double heating = 0.0, mu_max = 0.0;
       for (std::uint32_t j : nl.of(i)) {
         double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
         for (int a = 0; a < D; ++a) {
@@ -352,6 +368,7 @@ class Momentum : public Module {
         double visc = 0.0;
         if ((alpha_ > 0 || beta_ > 0) && vdotx < 0) {
           const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
+          mu_max = std::max(mu_max, -mu);
           visc = (-alpha_ * 0.5 * (c[i] + c[j]) * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
           heating += 0.5 * m[j] * visc * F * vdotx;
         }
@@ -385,13 +402,19 @@ class Momentum : public Module {
       }
       for (int a = 0; a < D; ++a) acc[i * D + a] += ai[a];
       energy[i] += dt * heating;
+      if (beta_ > 0) mu_max_[i] = mu_max;
     }
   }
+
+  // Time step coefficients of the artificial viscosity and of the hourglass control (stable_time_step).
+  static constexpr double kVisc = 0.6, kHourglass = 4.5;
 
   double cfl_, alpha_, beta_, eps_, n_;
   double hourglass_;
   bool correct_, deviatoric_;
   std::vector<double> sigma_, artificial_, spacing_;
+  std::vector<double> mu_max_;
+  std::vector<std::int64_t> mu_ids_;
 };
 
 }  // namespace
