@@ -213,6 +213,34 @@ TEST(TimeStep, FirstStepFollowsTheLongitudinalWaveSpeed) {
   fs::remove_all(r.out);
 }
 
+// The dissipation limits the step too (docs/solid-mechanics.md, the time step): the artificial viscosity
+// adds 0.6 (alpha c + beta max_j mu_ij) to the signal speed, and the hourglass viscosity zeta c h is a
+// diffusion, dt <= cfl h / (4.5 zeta c). In rigid motion no pair approaches (mu = 0) and no velocity
+// difference is unexplained, so the first step is the formula with the wave speed alone; without these
+// terms it would be cfl h / (c + max |v|).
+TEST(TimeStep, FirstStepCountsArtificialViscosityAndHourglassControl) {
+  const double E = 70e9, nu = 0.33, rho = 2700, K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  const double c_p = std::sqrt((K + 4 * G / 3) / rho), hsm = 1.2 * 0.5e-3, cfl = 0.3;
+  double vmax = 0;  // the spinning plate of the test above
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 20; ++j)
+      vmax = std::max(vmax, std::hypot(2.0 - 50.0 * ((j + 0.5) * 0.5e-3 - 5e-3), 50.0 * ((i + 0.5) * 0.5e-3 - 10e-3)));
+  const struct {
+    std::string args;
+    double dt;
+  } cases[] = {{"SPH/viscosity_alpha=1 SPH/viscosity_beta=2", cfl * hsm / (c_p + 0.6 * c_p + vmax)},
+               {"SPH/hourglass_control=1", cfl * hsm / (4.5 * c_p)}};
+  for (const auto& c : cases) {
+    RunResult r = run_deck("spinning-body.deck", "dt-dissipation", "Problem/max_steps=2 " + c.args);
+    ASSERT_EQ(r.status, 0) << r.log;
+    Table h = read_csv(r.out / "history.csv");
+    std::vector<double> dt = h.column("dt");
+    ASSERT_GE(dt.size(), 2u);
+    EXPECT_NEAR(dt[1], c.dt, 1e-9 * c.dt) << c.args;
+    fs::remove_all(r.out);
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -307,6 +335,25 @@ TEST(PlateOscillation, CorrectedMomentumIsStableAndConservesEnergy) {
   for (std::size_t i = 0; i < ke.size(); ++i) de = std::max(de, std::fabs(ke[i] + ie[i] - ke[0] - ie[0]) / ke[0]);
   std::printf("[ measured ] largest relative change of kinetic + internal energy %.2e\n", de);
   EXPECT_LT(de, 0.2);
+  fs::remove_all(r.out);
+}
+
+// Strong hourglass control at the default cfl: its viscosity zeta c h is a diffusion whose limit is
+// below the sound speed's step at zeta = 1. Before the step counted it, this run (n = 8, zeta = 1)
+// blew up at step 472 (t = 5.5 ms, non-finite velocity); now the diffusive limit holds it. Its heat
+// goes into the internal energy, so kinetic + internal energy is kept: measured rise 3.6e-4 to
+// t = 20 ms, 1e-2 allowed.
+TEST(PlateOscillation, StrongHourglassControlIsStableAtTheDefaultStep) {
+  RunResult r = run_deck("plate-oscillation.deck", "plate-hourglass",
+                         "n=8 SPH/hourglass_control=1 Problem/end_time=0.02s Outputs/particles/interval=1s");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table h = read_csv(r.out / "history.csv");
+  std::vector<double> ke = h.column("kinetic_energy"), ie = h.column("internal_energy");
+  ASSERT_GT(ke.size(), 10u);
+  double de = 0;
+  for (std::size_t i = 0; i < ke.size(); ++i) de = std::max(de, (ke[i] + ie[i] - ke[0] - ie[0]) / ke[0]);
+  std::printf("[ measured ] largest relative rise of kinetic + internal energy %.2e\n", de);
+  EXPECT_LT(de, 1e-2);
   fs::remove_all(r.out);
 }
 
