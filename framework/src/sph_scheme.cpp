@@ -268,7 +268,7 @@ class Momentum : public Module {
     const std::size_t n = p.size();
     // mu from the last force evaluation; if refinement or merging changed the particles since, the
     // largest of all stands for each.
-    const bool same = mu_ids_ == p.id;
+    const bool same = mu_revision_ == p.revision();
     const double mu_all = mu_max_.empty() ? 0.0 : *std::max_element(mu_max_.begin(), mu_max_.end());
     double dt = std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(min : dt) if (n >= kMinParallelLoop)
@@ -317,7 +317,7 @@ class Momentum : public Module {
     artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
     spacing_.assign(eps_ > 0 ? n : 0, 0.0);
     mu_max_.assign(beta_ > 0 ? n : 0, 0.0);  // max_j |mu_ij| of each particle, for the time step
-    if (beta_ > 0) mu_ids_ = p.id;
+    if (beta_ > 0) mu_revision_ = p.revision();
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Matrix<double, D, D> s = Eigen::Matrix<double, D, D>::Identity() * -pr[i];  // eq. 5
@@ -414,7 +414,7 @@ class Momentum : public Module {
   bool correct_, deviatoric_;
   std::vector<double> sigma_, artificial_, spacing_;
   std::vector<double> mu_max_;
-  std::vector<std::int64_t> mu_ids_;
+  std::uint64_t mu_revision_ = 0;  ///< Particles::revision() of mu_max_
 };
 
 }  // namespace

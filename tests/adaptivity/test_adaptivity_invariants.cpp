@@ -14,8 +14,10 @@
 //     (tolerance * sum m_j h_j of the merged particles) plus round-off; the imposed particles are
 //     all there, untouched; damage never decreases (surviving particles keep theirs, neither the
 //     mass-weighted total nor the mass at D >= 0.05, 0.5, 1 falls); every field finite; every
-//     merged particle has at least as many interaction partners (support * max(h_i, h_j)) as the
-//     fewest any particle of the initial lattice had.
+//     particle merged by eq. 32 has at least as many interaction partners (support * max(h_i, h_j))
+//     as the fewest any particle of the initial lattice had. (A restored parent gets its own h
+//     back, as a particle of the original lattice; among merged neighbours it has fewer partners
+//     than a lattice corner, as any particle at a front between coarse and fine has: not checked.)
 // A merge across groups would move mass between groups, so the per-group mass catches it.
 //
 // ADAPTSPH_INVARIANT_SEQUENCES sets the number of sequences (default: a few seconds' worth);
@@ -236,6 +238,8 @@ std::string sci(double v) {
 
 struct Findings {
   std::size_t steps = 0, children = 0, merges = 0, balanced_steps = 0, families_restored = 0;
+  // Fewest interaction partners of any particle after a step, against the initial lattice's corner.
+  int fewest[2] = {1 << 30, 1 << 30}, corner[2] = {0, 0};  // 2D, 3D
 };
 
 // Runs one sequence; every violated invariant is a test failure naming the sequence and step.
@@ -324,12 +328,12 @@ void run_sequence(const Sequence& q, Findings& found) {
     // parent are this step's children.
     const std::int64_t newest_before = ids_before.empty() ? -1 : *ids_before.rbegin();
     long double admitted = 0;
-    std::vector<std::size_t> merged_now;
+    std::vector<std::size_t> merged_now;  // by eq. 32 (restored parents get their own h back exactly)
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (ids_before.count(p.id[i])) continue;
       const bool fresh = p.id[i] > newest_before;
       if (fresh && p.origin[i] != p.id[i]) continue;
-      merged_now.push_back(i);
+      if (fresh) merged_now.push_back(i);
       admitted += q.tolerance * p.field("mass").data[i] * p.field("h").data[i];
     }
     if (norm_diff(after.angular, before.angular) > static_cast<double>(admitted) + 1e-12 * static_cast<double>(before.angular_scale))
@@ -357,6 +361,11 @@ void run_sequence(const Sequence& q, Findings& found) {
           fail(sim, "field " + name + " is not finite");
           break;
         }
+    // Not an invariant (see the header), measured at the end: the fewest partners of any particle.
+    if (sim.step == q.steps)
+      for (std::size_t i = 0; i < p.size(); ++i)
+        found.fewest[D - 2] = std::min(found.fewest[D - 2], coordination(p, i, support));
+    found.corner[D - 2] = fewest_neighbours;
     // Merged particles keep a kernel's worth of neighbours.
     for (std::size_t i : merged_now) {
       const int n = coordination(p, i, support);
@@ -381,9 +390,11 @@ TEST(AdaptivityInvariants, RandomRefineAndMergeSequencesKeepEveryInvariant) {
   Findings found;
   for (std::size_t k = 0; k < sequences; ++k) run_sequence(draw(first + static_cast<unsigned>(k)), found);
   std::printf("[measured] %zu sequences (seeds %u..%zu), %zu steps: %zu children made, %zu merges (%zu families "
-              "restored), %zu steps with refinement and coarsening together leaving the count unchanged\n",
+              "restored), %zu steps with refinement and coarsening together leaving the count unchanged; fewest "
+              "interaction partners of any particle at the end: %d in 2D, %d in 3D (initial lattice corner: %d, %d)\n",
               sequences, first, first + sequences - 1, found.steps, found.children, found.merges,
-              found.families_restored, found.balanced_steps);
+              found.families_restored, found.balanced_steps, found.fewest[0], found.fewest[1], found.corner[0],
+              found.corner[1]);
   EXPECT_GT(found.children, 0u);
   EXPECT_GT(found.merges, 0u);
 }
