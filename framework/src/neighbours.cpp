@@ -13,10 +13,10 @@ namespace adaptsph {
 
 namespace {
 
-/// Cell coordinates are clamped here (2^62), so that |x - x_min| / R of any size, even infinite,
-/// converts safely. Clamping is monotone and shrinks differences, so two particles closer than R
-/// (cell coordinates differing by at most 1 per axis) still do after it: it can only merge far
-/// cells, which adds candidates that the distance test then rejects.
+/// Cell coordinates are clamped here (2^62), so that |x - x_min| / cell of any size, even infinite,
+/// converts safely. Clamping is monotone and shrinks differences, so two particles whose cell
+/// coordinates differ by at most k per axis still do after it: it can only merge far cells, which
+/// adds candidates that the distance test then rejects.
 constexpr std::int64_t kMaxCell = std::int64_t(1) << 62;
 
 /// The particles in cell order (cells sorted lexicographically by (z, y, x)), index-ordered
@@ -27,6 +27,7 @@ struct Binned {
   std::array<std::vector<double>, D> position;  ///< one array per axis (vectorises the count pass)
   std::vector<double> h;
   std::vector<std::int64_t> cell;    ///< D cell coordinates per particle, each in [0, extent)
+  std::vector<std::int32_t> range;   ///< Reach::range of each particle
 };
 
 /// A contiguous run of binned particles: the cells x_lo .. x_hi of one row (fixed y, z).
@@ -75,78 +76,114 @@ struct SparseGrid {
   }
 };
 
-/// The runs of binned particles in the 3^D cells around a cell (at most 3^(D-1) rows).
+/// The runs of binned particles in the (2 range + 1)^D cells around a cell, one per row.
 template <int D>
 struct Stencil {
   std::array<std::int64_t, D> cell{};
-  std::array<Run, D == 2 ? 3 : 9> runs{};
-  int count = -1;  ///< -1: not computed yet
+  std::int64_t range = -1;  ///< -1: not computed yet
+  std::vector<Run> runs;
 
   template <class Grid>
-  void compute(const Grid& grid, const std::int64_t* c, const std::array<std::int64_t, 3>& extent) {
+  void compute(const Grid& grid, const std::int64_t* c, std::int64_t k, const std::array<std::int64_t, 3>& extent) {
     for (int a = 0; a < D; ++a) cell[a] = c[a];
-    count = 0;
-    std::int64_t x_lo = std::max<std::int64_t>(c[0] - 1, 0), x_hi = std::min(c[0] + 1, extent[0] - 1);
-    std::int64_t z0 = D == 3 ? c[2] : 0;
-    for (std::int64_t z = z0 - (D == 3); z <= z0 + (D == 3); ++z) {
-      if (z < 0 || z >= extent[2]) continue;
-      for (std::int64_t y = c[1] - 1; y <= c[1] + 1; ++y) {
-        if (y < 0 || y >= extent[1]) continue;
+    range = k;
+    runs.clear();
+    std::int64_t x_lo = std::max<std::int64_t>(c[0] - k, 0), x_hi = std::min(c[0] + k, extent[0] - 1);
+    std::int64_t y_lo = std::max<std::int64_t>(c[1] - k, 0), y_hi = std::min(c[1] + k, extent[1] - 1);
+    std::int64_t z_lo = D == 3 ? std::max<std::int64_t>(c[2] - k, 0) : 0;
+    std::int64_t z_hi = D == 3 ? std::min(c[2] + k, extent[2] - 1) : 0;
+    for (std::int64_t z = z_lo; z <= z_hi; ++z)
+      for (std::int64_t y = y_lo; y <= y_hi; ++y) {
         Run r = grid.row(x_lo, x_hi, y, z);
-        if (r.begin < r.end) runs[count++] = r;
+        if (r.begin < r.end) runs.push_back(r);
       }
-    }
   }
-  bool holds(const std::int64_t* c) const {
-    if (count < 0) return false;
+  bool holds(const std::int64_t* c, std::int64_t k) const {
+    if (range != k) return false;
     for (int a = 0; a < D; ++a)
       if (cell[a] != c[a]) return false;
     return true;
   }
 };
 
+/// The search parameters of one build: the pair test and the cell size.
+struct Reach {
+  double support = 0.0, skin = 0.0;  ///< skin as a length
+  double cell = 0.0;                 ///< cell side
+  /// The cells a particle of smoothing length h scans either side of its own, per axis: enough to
+  /// cover its reach support * h + skin (at least 1, so that a particle whose reach is within one
+  /// cell is always found by its neighbours' scans).
+  std::int64_t range(double h) const {
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((support * h + skin) / cell)));
+  }
+};
+
 /// Whether binned particles k and m are listed: |x_k - x_m|^2 < (support * max(h_k, h_m) + skin)^2.
 template <int D>
-inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m, double support, double skin) {
+inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m, const Reach& g) {
   double r2 = 0.0;
   for (int a = 0; a < D; ++a) {
     double d = b.position[a][k] - b.position[a][m];
     r2 += d * d;
   }
-  double reach = support * std::max(b.h[k], b.h[m]) + skin;
+  double reach = g.support * std::max(b.h[k], b.h[m]) + g.skin;
   return r2 < reach * reach;
 }
 
-/// The number of candidates of binned particle k (branch-free, so that it vectorises).
+/// Whether binned particle m lies within `range` cells of binned particle k on every axis.
 template <int D>
-inline std::size_t count_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, double support,
-                                    double skin) {
-  std::size_t count = 0;
-  for (int r = 0; r < stencil.count; ++r) {
-    const Run run = stencil.runs[r];
-    for (std::uint32_t m = run.begin; m < run.end; ++m) count += close<D>(b, k, m, support, skin);
+inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::int64_t range) {
+  for (int a = 0; a < D; ++a) {
+    std::int64_t d = b.cell[k * D + a] - b.cell[m * D + a];
+    if (d > range || d < -range) return false;
   }
-  return count - close<D>(b, k, k, support, skin);  // k itself was counted if its reach is not 0
+  return true;
 }
 
-/// Calls emit(original index of j) for each candidate j of binned particle k, in cell order.
+/// The number of candidates of binned particle k found by its own scan (branch-free, so that it
+/// vectorises).
+template <int D>
+inline std::size_t count_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g) {
+  std::size_t count = 0;
+  for (const Run run : stencil.runs)
+    for (std::uint32_t m = run.begin; m < run.end; ++m) count += close<D>(b, k, m, g);
+  return count - close<D>(b, k, k, g);  // k itself was counted if its reach is not 0
+}
+
+/// Calls emit(original index of j) for each candidate j of binned particle k found by its own
+/// scan, in cell order.
 template <int D, class Emit>
-inline void candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, double support,
-                       double skin, Emit&& emit) {
-  for (int r = 0; r < stencil.count; ++r) {
-    const Run run = stencil.runs[r];
+inline void candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g, Emit&& emit) {
+  for (const Run run : stencil.runs)
     for (std::uint32_t m = run.begin; m < run.end; ++m)
-      if (m != k && close<D>(b, k, m, support, skin)) emit(b.index[m]);
-  }
+      if (m != k && close<D>(b, k, m, g)) emit(b.index[m]);
+}
+
+/// For a particle k scanning more than one cell either side: calls give(m) for each candidate m
+/// in its scan whose own, shorter scan does not reach k. Then k is m's candidate too (the test
+/// uses the larger h), and only k can list it for m.
+template <int D, class Give>
+inline void reverse_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g,
+                               Give&& give) {
+  for (const Run run : stencil.runs)
+    for (std::uint32_t m = run.begin; m < run.end; ++m)
+      if (m != k && !within<D>(b, k, m, b.range[m]) && close<D>(b, k, m, g)) give(m);
 }
 
 /// The two passes: count the candidates of every particle, then fill the CSR arrays.
+///
+/// A particle scans the cells within its own range (Reach::range), so the pair (i, j) is found by
+/// the scan of i when j lies within range_i cells of i, and by the scan of j when i lies within
+/// range_j cells of j. It is listed for i if i's scan finds it, and otherwise, when j's (longer)
+/// scan does, j writes it into i's list. Then j is in i's list iff i is in j's, and every pair
+/// closer than the larger reach is found by the scan of the particle with the larger reach.
 template <int D, class Grid>
-void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent, double support,
-           double skin, std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent, const Reach& g,
+           std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
   const std::size_t n = b.index.size();
   const std::int64_t ni = static_cast<std::int64_t>(n);
-  offsets.assign(n + 1, 0);
+  // own[k]: found by k's scan; given[k]: written into k's list by longer scans (atomic counters).
+  std::vector<std::uint32_t> own(n), given(n, 0);
   // Each thread walks a contiguous range of binned particles, so consecutive particles mostly
   // share a cell and the stencil (a few lookups) is reused.
 #pragma omp parallel if (n >= kMinParallelLoop)
@@ -154,25 +191,52 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
     Stencil<D> stencil;
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < ni; ++k) {
-      const std::int64_t* c = b.cell.data() + static_cast<std::size_t>(k) * D;
-      if (!stencil.holds(c)) stencil.compute(grid, c, extent);
-      offsets[b.index[k] + 1] = count_candidates<D>(b, stencil, static_cast<std::uint32_t>(k), support, skin);
+      const auto kk = static_cast<std::uint32_t>(k);
+      const std::int64_t range = b.range[k];
+      if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
+      own[k] = static_cast<std::uint32_t>(count_candidates<D>(b, stencil, kk, g));
+      if (range > 1)
+        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
+#pragma omp atomic
+          ++given[m];
+        });
     }
   }
+  const bool any_given = std::any_of(given.begin(), given.end(), [](std::uint32_t c) { return c != 0; });
+  offsets.assign(n + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) offsets[b.index[k] + 1] = std::size_t(own[k]) + given[k];
   for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
   indices.resize(offsets[n]);
+  std::fill(given.begin(), given.end(), 0u);  // now the number written so far
 #pragma omp parallel if (n >= kMinParallelLoop)
   {
     Stencil<D> stencil;
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < ni; ++k) {
-      const std::int64_t* c = b.cell.data() + static_cast<std::size_t>(k) * D;
-      if (!stencil.holds(c)) stencil.compute(grid, c, extent);
+      const auto kk = static_cast<std::uint32_t>(k);
+      const std::int64_t range = b.range[k];
+      if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
       std::uint32_t* out = indices.data() + offsets[b.index[k]];
       std::uint32_t* begin = out;
-      candidates<D>(b, stencil, static_cast<std::uint32_t>(k), support, skin, [&](std::uint32_t j) { *out++ = j; });
+      candidates<D>(b, stencil, kk, g, [&](std::uint32_t j) { *out++ = j; });
       std::sort(begin, out);
+      if (range > 1)
+        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
+          std::uint32_t slot;
+#pragma omp atomic capture
+          slot = given[m]++;
+          indices[offsets[b.index[m]] + own[m] + slot] = b.index[k];
+        });
     }
+  }
+  if (!any_given) return;
+  // Merge the given entries into the sorted own ones.
+#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
+  for (std::int64_t k = 0; k < ni; ++k) {
+    if (given[k] == 0) continue;
+    std::uint32_t* begin = indices.data() + offsets[b.index[k]];
+    std::sort(begin + own[k], begin + own[k] + given[k]);
+    std::inplace_merge(begin, begin + own[k], begin + own[k] + given[k]);
   }
 }
 
@@ -181,11 +245,12 @@ std::string describe(std::int64_t id) { return "particle id " + std::to_string(i
 /// Copies the particles in cell order given the permutation `order`.
 template <int D>
 void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double* x, const double* h,
-            const std::vector<std::int64_t>& cell) {
+            const std::vector<std::int64_t>& cell, const Reach& g) {
   const std::size_t n = order.size();
   b.index = order;
   for (auto& axis : b.position) axis.resize(n);
   b.h.resize(n);
+  b.range.resize(n);
   b.cell.resize(n * D);
   const std::int64_t ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for if (n >= kMinParallelLoop)
@@ -196,12 +261,13 @@ void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double*
       b.cell[k * D + a] = cell[i * D + a];
     }
     b.h[k] = h[i];
+    b.range[k] = static_cast<std::int32_t>(g.range(h[i]));
   }
 }
 
 template <int D, class Key>
 void build_sparse(const Key& key, const double* x, const double* h, const std::vector<std::int64_t>& cell,
-                  const std::array<std::int64_t, 3>& extent, double support, double skin,
+                  const std::array<std::int64_t, 3>& extent, const Reach& g,
                   std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
   const std::size_t n = cell.size() / D;
   std::vector<std::pair<typename Key::type, std::uint32_t>> sorted(n);
@@ -225,13 +291,13 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
   grid.cell_start.push_back(static_cast<std::uint32_t>(n));
   sorted = {};
   Binned<D> b;
-  gather<D>(b, order, x, h, cell);
-  query<D>(grid, b, extent, support, skin, offsets, indices);
+  gather<D>(b, order, x, h, cell, g);
+  query<D>(grid, b, extent, g, offsets, indices);
 }
 
 template <int D>
-void build_list(const double* x, const double* h, std::size_t n, double support, double skin, double radius,
-                std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+void build_list(const double* x, const double* h, std::size_t n, const Reach& g, std::vector<std::size_t>& offsets,
+                std::vector<std::uint32_t>& indices) {
   std::array<double, D> lo;
   lo.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i)
@@ -242,7 +308,7 @@ void build_list(const double* x, const double* h, std::size_t n, double support,
 #pragma omp parallel for if (n >= kMinParallelLoop)
   for (std::int64_t i = 0; i < ni; ++i)
     for (int a = 0; a < D; ++a) {
-      double q = std::floor((x[i * D + a] - lo[a]) / radius);  // >= 0, possibly +inf
+      double q = std::floor((x[i * D + a] - lo[a]) / g.cell);  // >= 0, possibly +inf
       cell[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
     }
   std::array<std::int64_t, 3> extent{1, 1, 1};
@@ -274,16 +340,43 @@ void build_list(const double* x, const double* h, std::size_t n, double support,
     fill = {};
     linear = {};
     Binned<D> b;
-    gather<D>(b, order, x, h, cell);
-    query<D>(grid, b, extent, support, skin, offsets, indices);
+    gather<D>(b, order, x, h, cell, g);
+    query<D>(grid, b, extent, g, offsets, indices);
   } else if (box_cells < umax) {
     PackedKey key;
     key.ex = static_cast<std::uint64_t>(extent[0]);
     key.ey = static_cast<std::uint64_t>(extent[1]);
-    build_sparse<D>(key, x, h, cell, extent, support, skin, offsets, indices);
+    build_sparse<D>(key, x, h, cell, extent, g, offsets, indices);
   } else {
-    build_sparse<D>(TupleKey{}, x, h, cell, extent, support, skin, offsets, indices);
+    build_sparse<D>(TupleKey{}, x, h, cell, extent, g, offsets, indices);
   }
+}
+
+/// The cell side (the header's Build paragraph). A scan of more than one cell either side costs
+/// about three times as much per cell (it also gives pairs away, in both passes), hence the weight.
+/// The floor R / 8 (at most 17 cells per axis) keeps tiny or zero h from making cells much finer
+/// than the particle spacing.
+double choose_cell_size(const double* h, std::size_t n, int d, double support, double skin, double radius,
+                        double h_min, double h_max) {
+  if (h_min == h_max) return radius;  // one h for all: nothing to choose
+  std::vector<double> sorted(h, h + n);
+  const std::size_t q = n * 9 / 10;  // the 90th percentile
+  std::nth_element(sorted.begin(), sorted.begin() + q, sorted.end());
+  const double c = std::max(support * sorted[q] + skin, radius / 8.0);
+  if (!(c < radius)) return radius;
+  const Reach g{support, skin, c};
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+  std::uint64_t cells = 0;  // an integer, so that the choice is the same on any thread count
+#pragma omp parallel for reduction(+ : cells) if (n >= kMinParallelLoop)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    const std::int64_t k = g.range(h[i]);
+    const auto w = static_cast<std::uint64_t>(2 * k + 1);
+    cells += (k > 1 ? 3 : 1) * (d == 2 ? w * w : w * w * w);
+  }
+  const double ratio = c / radius;
+  const double small = static_cast<double>(cells) * (d == 2 ? ratio * ratio : ratio * ratio * ratio);
+  const double large = static_cast<double>(n) * (d == 2 ? 9.0 : 27.0);
+  return small < large ? c : radius;
 }
 
 }  // namespace
@@ -301,7 +394,7 @@ void NeighbourList::build(const Particles& particles) {
   const std::vector<double>& x = particles.field("position").data;
   const std::vector<double>& h = particles.field("h").data;
 
-  double h_max = 0.0;
+  double h_max = 0.0, h_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < d; ++a)
       if (!std::isfinite(x[i * d + a]))
@@ -310,6 +403,7 @@ void NeighbourList::build(const Particles& particles) {
       throw std::runtime_error("neighbour search: " + describe(particles.id[i]) + " has smoothing length " +
                                std::to_string(h[i]) + " (it must be finite and not negative)");
     h_max = std::max(h_max, h[i]);
+    h_min = std::min(h_min, h[i]);
   }
 
   skin_length_ = skin * support * h_max;
@@ -320,10 +414,14 @@ void NeighbourList::build(const Particles& particles) {
     // No particle, or none with a support (h = 0 everywhere): no pair is closer than 0.
     offsets_.assign(n + 1, 0);
     indices_.clear();
-  } else if (d == 2) {
-    build_list<2>(x.data(), h.data(), n, support, skin_length_, built_radius_, offsets_, indices_);
+    cell_size_ = built_radius_;
   } else {
-    build_list<3>(x.data(), h.data(), n, support, skin_length_, built_radius_, offsets_, indices_);
+    cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_, h_min, h_max);
+    const Reach g{support, skin_length_, cell_size_};
+    if (d == 2)
+      build_list<2>(x.data(), h.data(), n, g, offsets_, indices_);
+    else
+      build_list<3>(x.data(), h.data(), n, g, offsets_, indices_);
   }
 
   built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));

@@ -77,6 +77,7 @@ void report(benchmark::State& state, const Particles& p, const NeighbourList& li
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(p.size()));
   state.counters["particles"] = static_cast<double>(p.size());
   state.counters["neighbours"] = static_cast<double>(list.pair_count()) / static_cast<double>(p.size());
+  state.counters["cell"] = list.cell_size();
 }
 
 void BM_Build(benchmark::State& state, int d) {

@@ -3,8 +3,15 @@
 // parallel, kept as a Verlet list with a skin so it is rebuilt only when particles have moved
 // far enough (or the particle set or smoothing lengths changed).
 //
-// Build. With H = max_i h_i, the skin length is s = skin * support * H and the cells are cubes of
-// side R = support * H + s (so a particle's candidates lie in the 3^d cells around its own).
+// Build. With H = max_i h_i, the skin length is s = skin * support * H and every listed pair is
+// closer than R = support * H + s. The reach of particle i is r_i = support * h_i + s; particle i
+// scans k_i = ceil(r_i / c) cells either side of its own per axis, c the cell side. A pair is
+// found by the scan of the particle with the larger reach; when only that scan finds it, that
+// particle also writes itself into the other's list, so j is listed for i iff i is for j.
+// c is R (k_i = 1 for all: 3^d cells each) unless the reach of the 90th-percentile particle
+// (at least R / 8) scans a smaller volume, sum_i w_i (2 k_i + 1)^d c^d with w_i = 3 for k_i > 1
+// (those scans also give pairs away), so that a few large (merged) particles do not make every
+// particle scan 2^d times the volume, while a smooth spread of h keeps c = R.
 // Particles are binned by sorting on their integer cell coordinates: a counting sort over a dense
 // grid when the occupied bounding box holds at most about 2n cells, otherwise a sort of the
 // occupied cells only (with binary search to find a neighbouring cell), so memory stays O(n)
@@ -13,7 +20,7 @@
 //     |x_i - x_j|^2 < (support * max(h_i, h_j) + s)^2          (positions and h at the build),
 // which holds for every true pair |x_i - x_j| < support * max(h_i, h_j) and only for pairs closer
 // than R. The query runs in two OpenMP passes (count, then fill), each particle's neighbours are
-// sorted by index, so the list does not depend on the number of threads.
+// sorted by index, so the list does not depend on the number of threads (nor on c).
 //
 // Rebuild criterion (update). The list is rebuilt when
 //   - it was never built, or the particle set changed: a different count or different ids
@@ -62,8 +69,10 @@ class ADAPTSPH_API NeighbourList {
   std::size_t pair_count() const { return indices_.size(); }
   std::uint64_t builds() const { return builds_; }
   const Settings& settings() const { return settings_; }
-  /// Cell size and bound on listed distances at the last build: support * h_max + skin_length().
+  /// Bound on listed distances at the last build: support * h_max + skin_length().
   double search_radius() const { return built_radius_; }
+  /// The side of the cells at the last build (search_radius() or less; see the build above).
+  double cell_size() const { return cell_size_; }
   /// The skin at the last build, skin * support * h_max (m); update() rebuilds past half of it.
   double skin_length() const { return skin_length_; }
 
@@ -76,6 +85,7 @@ class ADAPTSPH_API NeighbourList {
   std::vector<std::int64_t> built_ids_;
   int built_dimension_ = 0;
   double built_radius_ = 0.0;  ///< search radius used, support * h_max + skin
+  double cell_size_ = 0.0;
   double skin_length_ = 0.0;
   std::uint64_t builds_ = 0;
 };
