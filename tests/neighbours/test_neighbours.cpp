@@ -1,6 +1,7 @@
 // NeighbourList against brute force: random sets with variable h, clustered sets with empty
 // cells, particles on cell faces, one cell, zero and one particle, pairs at exactly the cutoff,
-// far-away outliers; determinism across thread counts; the update() rebuild criterion.
+// far-away outliers; a few particles with 2, 3 or 5 times the h of the rest (then the cells are
+// smaller than the largest reach); determinism across thread counts; the update() rebuild criterion.
 #include <adaptsph/neighbours.hpp>
 
 #include <gtest/gtest.h>
@@ -168,6 +169,78 @@ INSTANTIATE_TEST_SUITE_P(Seeds, RandomSets,
                            return std::to_string(std::get<0>(info.param)) + "D_seed" +
                                   std::to_string(std::get<1>(info.param));
                          });
+
+namespace {
+
+/// A lattice of spacing 1 (about n particles, h = 1.2, optionally jittered by up to `jitter` per
+/// axis) in which every `stride`-th particle gets 2, 3 or 5 times that h in turn, as merged
+/// particles do; the first three large ones sit side by side so that large pairs occur too.
+Particles lattice_with_large(int d, std::size_t n, double jitter, std::size_t stride, unsigned seed) {
+  const int side = static_cast<int>(std::lround(std::pow(static_cast<double>(n), 1.0 / d)));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  std::vector<Point> x;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < (d == 3 ? side : 1); ++k) {
+        Point q{1.0 * i, 1.0 * j, d == 3 ? 1.0 * k : 0.0};
+        for (int a = 0; a < d; ++a) q[a] += u(rng);
+        x.push_back(q);
+      }
+  std::vector<double> h(x.size(), 1.2);
+  const double factor[] = {2.0, 3.0, 5.0};
+  for (std::size_t i = 0; i < 3; ++i) h[x.size() / 2 + i] = 1.2 * factor[i];
+  for (std::size_t i = 0, c = 0; i < x.size(); i += stride, ++c) h[i] = 1.2 * factor[c % 3];
+  return make_particles(d, x, h);
+}
+
+}  // namespace
+
+TEST(NeighbourList, FewLargeParticlesOnALattice) {
+  // Cells follow the reach of the small particles; the large ones scan several cells each way
+  // and must give themselves to every small particle they reach.
+  for (int d : {2, 3}) {
+    Particles p = lattice_with_large(d, d == 2 ? 4900 : 4913, 0.0, 97, 1);
+    NeighbourList list;
+    list.build(p);
+    EXPECT_LT(list.cell_size(), 0.5 * list.search_radius()) << d << "D";
+    EXPECT_GT(check(list, p), 0u) << d << "D";
+    expect_deterministic(p);
+    // A small particle 6 away from a 5x one: beyond its own reach (support h + skin = 2.4 + 1.2),
+    // within the large one's (12 + 1.2), so only the large one's scan finds the pair.
+    const auto& h = p.field("h").data;
+    const std::size_t big = p.size() / 2 + 2;
+    ASSERT_DOUBLE_EQ(h[big], 6.0);
+    std::size_t small = p.size();
+    for (std::size_t j = 0; j < p.size() && small == p.size(); ++j)
+      if (h[j] == 1.2 && std::abs(std::sqrt(dist2(p, big, j)) - 6.0) < 0.5) small = j;
+    ASSERT_LT(small, p.size());
+    EXPECT_TRUE(listed(list, small, big));
+    EXPECT_TRUE(listed(list, big, small));
+  }
+}
+
+TEST(NeighbourList, FewLargeParticlesAtRandom) {
+  // Jittered lattices and uniformly random positions, large particles 2x, 3x, 5x.
+  for (int d : {2, 3}) {
+    for (unsigned seed : {2u, 3u}) {
+      Particles jittered = lattice_with_large(d, d == 2 ? 4900 : 4913, 0.45, 61 + seed, seed);
+      NeighbourList list;
+      list.build(jittered);
+      EXPECT_LT(list.cell_size(), list.search_radius());
+      EXPECT_GT(check(list, jittered), 0u);
+      expect_deterministic(jittered);
+
+      Particles random = random_set(d, 5000, d == 2 ? 70.0 : 17.0, 1.0, 1.2, seed);
+      auto& h = random.field("h").data;
+      for (std::size_t i = 0; i < h.size(); i += 50) h[i] *= i % 150 == 0 ? 5.0 : i % 100 == 0 ? 3.0 : 2.0;
+      list.build(random);
+      EXPECT_LT(list.cell_size(), list.search_radius());
+      EXPECT_GT(check(list, random), 0u);
+      expect_deterministic(random);
+    }
+  }
+}
 
 TEST(NeighbourList, WideSkinAndSupportStillExact) {
   // Other settings: support 3, a skin of half the radius.
