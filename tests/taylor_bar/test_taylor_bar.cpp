@@ -50,7 +50,9 @@ class TaylorBar : public ::testing::Test {
   static double last(const std::string& column) { return history_->column(column).back(); }
   // The checks of the one run; a single test, so that CTest runs the deck once.
   void shape();
+  void dynamic_flow_stress();
   void momentum();
+  void energy();
   void penetration();
   void heating();
   static DeckRun* run_;
@@ -60,10 +62,16 @@ DeckRun* TaylorBar::run_ = nullptr;
 Table* TaylorBar::history_ = nullptr;
 
 TEST_F(TaylorBar, ImpactOnARigidWall) {
-  shape();
-  momentum();
-  penetration();
-  heating();
+  auto check = [](const char* property, auto f) {
+    SCOPED_TRACE(property);  // a failure names the property it belongs to
+    f();
+  };
+  check("shape", [&] { shape(); });
+  check("Taylor's dynamic flow stress in the Johnson-Cook range", [&] { dynamic_flow_stress(); });
+  check("momentum against the wall's impulse", [&] { momentum(); });
+  check("energy accounted for", [&] { energy(); });
+  check("penetration", [&] { penetration(); });
+  check("adiabatic heating", [&] { heating(); });
 }
 
 double final_length(const Table& h) {
@@ -103,7 +111,7 @@ double undeformed_length(const Table& h, const std::string& threshold) {
 // the deforming zone reaches, the JC stress at ep = 1 and 1e5 /s without thermal softening, 806 to
 // 1566 MPa. (The vanishing-plastic-zone form would need L_f / L_0 in [0.670, 0.814]; the simulated
 // plastic zone is more than half the final length, so that form does not apply.)
-TEST_F(TaylorBar, TaylorsDynamicFlowStressLiesInTheJohnsonCookRange) {
+void TaylorBar::dynamic_flow_stress() {
   const double Lf = final_length(*history_), X = undeformed_length(*history_, "0.01");
   const double sigma = taylor_stress(Lf, X);
   const double lo = kA, hi = flow_stress(1.0, 1e5, kRoom);
@@ -142,7 +150,7 @@ void TaylorBar::momentum() {
 // viscosity's heat) + contact energy against the initial kinetic energy. The deck sets
 // [SPH] momentum_correction, so the pair forces do exactly the work sigma : L that the internal
 // energy integrates (without it the sum reaches 1.23 E0).
-TEST_F(TaylorBar, EnergyIsAccountedFor) {
+void TaylorBar::energy() {
   const Table& h = *history_;
   const auto K = h.column("kinetic_energy"), U = h.column("internal_energy");
   const auto Ec = h.column("Contact/wall/potential_energy"), Wd = h.column("Contact/wall/dissipated_energy");
