@@ -60,7 +60,6 @@ void plateau_deviation(const Curve& c, double from, double to, double* dev, doub
   }
 }
 
-// Each run once per test process (CTest runs each test in its own process).
 struct TensileRun {
   DeckRun run;
   Curve curve;
@@ -72,22 +71,13 @@ TensileRun run_tensile(bool adaptive) {
   r.curve = read_curve(r.run);
   return r;
 }
-const TensileRun& standard() {
-  static const TensileRun r = run_tensile(false);
-  return r;
-}
-const TensileRun& adaptive() {
-  static const TensileRun r = run_tensile(true);
-  return r;
-}
 
 // The plateau: from 2 yield strains (once sigma_zz has reached sigma_xx / 2) until the neck takes
 // the force below the perfectly plastic line; at the deck's grip speed that is after 8 %.
 constexpr double kPlateauFrom = 0.01, kPlateauTo = 0.08;
 
 // Standard SPH comes apart in the neck before 15 %, after following the perfectly plastic path.
-TEST(TensileTest, StandardSphFracturesNumericallyBefore15Percent) {
-  const TensileRun& r = standard();
+void standard_fractures_before_15_percent(const TensileRun& r) {
   ASSERT_TRUE(r.run.status == 0 || r.run.status == 2) << r.run.log;
   const Curve& c = r.curve;
   ASSERT_GT(c.strain.size(), 20u) << r.run.log;
@@ -104,8 +94,7 @@ TEST(TensileTest, StandardSphFracturesNumericallyBefore15Percent) {
 // The paper's result: the same deck with refinement in the neck reaches 15 % (the deck runs to
 // 16 %) with no numerical fracture, on the perfectly plastic path over the plateau and on the
 // standard run's path until that one comes apart.
-TEST(TensileTest, AdaptiveSphReaches15PercentWithoutNumericalFracture) {
-  const TensileRun& r = adaptive();
+void adaptive_reaches_15_percent_without_fracture(const TensileRun& r, const Curve& s) {
   const Curve& a = r.curve;
   ASSERT_EQ(r.run.status, 0) << r.run.log;
   ASSERT_GT(a.strain.size(), 20u) << r.run.log;
@@ -122,7 +111,6 @@ TEST(TensileTest, AdaptiveSphReaches15PercentWithoutNumericalFracture) {
   EXPECT_LT(dev, 0.05);
 
   // Same path as standard SPH until 1 % strain before that one comes apart: within 3 % of s_pp.
-  const Curve& s = standard().curve;
   ASSERT_GT(s.strain.size(), 20u);
   double largest = 0.0, upto = s.fracture_strain - 0.01;
   std::size_t k = 0;
@@ -136,6 +124,21 @@ TEST(TensileTest, AdaptiveSphReaches15PercentWithoutNumericalFracture) {
   std::printf("[measured] adaptive and standard SPH differ by at most %.2f %% of 2 sigma_y / sqrt(3) up to e = %.3f\n",
               100 * largest, upto);
   EXPECT_LT(largest, 0.03);
+}
+
+// One test for both runs: the adaptive run is compared with the standard one, and CTest runs each
+// test in a process of its own, so separate tests would run the standard deck twice.
+TEST(TensileTest, StandardSphFracturesBefore15PercentAndAdaptiveSphDoesNot) {
+  const TensileRun standard = run_tensile(false);
+  {
+    SCOPED_TRACE("standard SPH");
+    standard_fractures_before_15_percent(standard);
+  }
+  const TensileRun adaptive = run_tensile(true);
+  {
+    SCOPED_TRACE("adaptive SPH");
+    adaptive_reaches_15_percent_without_fracture(adaptive, standard.curve);
+  }
 }
 
 }  // namespace
