@@ -85,9 +85,7 @@ double drift(const std::vector<double>& v) {
   return worst;
 }
 
-}  // namespace
-
-TEST(TensileConservation, MassMomentumAndKineticEnergyThroughRefinementAndCoarsening) {
+void mass_momentum_and_kinetic_energy_through_refinement_and_coarsening() {
   for (const std::string strategy : {"family", "neighbour"}) {
     const DeckRun& r = run(strategy);
     ASSERT_EQ(r.status, 0) << r.log;
@@ -112,7 +110,7 @@ TEST(TensileConservation, MassMomentumAndKineticEnergyThroughRefinementAndCoarse
   }
 }
 
-TEST(TensileConservation, FamiliesKeepTheirKineticEnergyAsInFig5b) {
+void families_keep_their_kinetic_energy_as_in_fig5b() {
   const DeckRun& r = run("family");
   ASSERT_EQ(r.status, 0) << r.log;
   const std::string cmd = "/usr/bin/python3 " + kDir + "plot_families.py " + r.out.string() + " 2>&1";
@@ -136,7 +134,7 @@ TEST(TensileConservation, FamiliesKeepTheirKineticEnergyAsInFig5b) {
   }
 }
 
-TEST(TensileConservation, FamilyCoarseningGivesTheLatticeBackAsInFig6) {
+void family_coarsening_gives_the_lattice_back_as_in_fig6() {
   ASSERT_EQ(run("family").status, 0);
   ASSERT_EQ(run("neighbour").status, 0);
   LatticeDeviation family = lattice_deviation(run("family").out), neighbour = lattice_deviation(run("neighbour").out);
@@ -147,4 +145,18 @@ TEST(TensileConservation, FamilyCoarseningGivesTheLatticeBackAsInFig6) {
   EXPECT_LT(family.max, 1e-6);
   EXPECT_LT(10 * family.max, neighbour.max);
   EXPECT_LT(10 * family.mean, neighbour.mean);
+}
+
+}  // namespace
+
+// One test for the checks of the two runs: CTest runs each test in a process of its own, and
+// separate tests would each run the decks again.
+TEST(TensileConservation, ThroughRefinementAndCoarseningAsInFigs5bAnd6) {
+  auto check = [](const char* property, auto f) {
+    SCOPED_TRACE(property);  // a failure names the property it belongs to
+    f();
+  };
+  check("mass, momentum and kinetic energy", mass_momentum_and_kinetic_energy_through_refinement_and_coarsening);
+  check("families keep their kinetic energy (Fig. 5b)", families_keep_their_kinetic_energy_as_in_fig5b);
+  check("family coarsening gives the lattice back (Fig. 6)", family_coarsening_gives_the_lattice_back_as_in_fig6);
 }
