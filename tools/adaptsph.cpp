@@ -2,7 +2,7 @@
 // pattern and pattern-map.
 #include <adaptsph/deck.hpp>
 #include <adaptsph/module_loader.hpp>
-#include <adaptsph/reference.hpp>
+#include <adaptsph/module_reference.hpp>
 #include <adaptsph/refinement.hpp>
 #include <adaptsph/setup.hpp>
 

@@ -6,5 +6,5 @@ set_target_properties(adaptsph_contact_geometry PROPERTIES POSITION_INDEPENDENT_
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(adaptsph_contact_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(adaptsph_contact_geometry PUBLIC framework PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOGeometry)
-adaptsph_builtin_family(adaptsph_contact SOURCES bodies.cpp penalty_mesh.cpp body_output.cpp register.cpp
+adaptsph_builtin_family(adaptsph_contact SOURCES mesh_bodies.cpp penalty_mesh.cpp body_output.cpp register.cpp
   LIBRARIES adaptsph_contact_geometry VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -25,8 +25,8 @@ class Hook : public Module {
   inline static std::function<void(Stage, Simulation&)> hook;
   explicit Hook(const ModuleArgs& a) : stage_(a.params.string("stage")) {}
   void declare(ModuleDeclaration& d) const override {
-    for (Stage s : kAllStages)
-      if (stage_ == to_string(s)) d.runs_at(s).reads({"position"}).writes({"position"});
+    for (const StageInfo& s : kStages)
+      if (stage_ == s.name) d.runs_at(s.stage).reads({"position"}).writes({"position"});
   }
   void run(Stage s, Simulation& sim) override {
     if (hook) hook(s, sim);
@@ -74,7 +74,7 @@ class Session {
       sim_->neighbours = NeighbourList({plan_->kernel->support(), plan_->neighbour_skin});
     }
     for (auto& m : plan_->modules) m.module->setup(*sim_);
-    for (auto& m : plan_->scheme) m->setup(*sim_);
+    for (auto& m : plan_->framework_modules) m->setup(*sim_);
     sim_->neighbours.update(sim_->particles);
     return *sim_;
   }

@@ -1,5 +1,5 @@
-// merge_particles and the coarsening strategies (framework/src/coarsening.cpp,
-// modules/adaptivity/coarsening.cpp), against what the paper's eqs. 30-33 make exact: mass and
+// merge_particles and the coarsening strategies (framework/src/adaptivity/coarsening.cpp,
+// modules/adaptivity/coarsening_strategies.cpp), against what the paper's eqs. 30-33 make exact: mass and
 // linear momentum to round-off, the angular-momentum error of accepted merges under the
 // tolerance, eq. 32's h against its closed form, and whole families of fresh children giving back
 // their parent exactly (position, mass, h, id). Strategies: sets are disjoint, of eligible

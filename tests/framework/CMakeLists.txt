@@ -18,3 +18,14 @@ add_dependencies(framework_tests adaptsph_geometry adaptsph_conditions adaptsph_
 adaptsph_test(cli_tests SOURCES test_cli.cpp)
 target_compile_definitions(cli_tests PRIVATE ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
 add_dependencies(cli_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output)
+
+# The framework's layers (framework/CMakeLists.txt): every include points downwards. The second
+# test shows the check reports an upward include (a two-layer fixture built to be wrong).
+add_test(NAME framework_layers
+  COMMAND ${CMAKE_COMMAND} -DTABLE=${PROJECT_BINARY_DIR}/framework/layers.cmake
+          -DROOT=${PROJECT_SOURCE_DIR}/framework -P ${PROJECT_SOURCE_DIR}/framework/check_layers.cmake)
+add_test(NAME framework_layers_reports_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DTABLE=${CMAKE_CURRENT_SOURCE_DIR}/layers-upward/layers.cmake
+          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers-upward -P ${PROJECT_SOURCE_DIR}/framework/check_layers.cmake)
+set_tests_properties(framework_layers_reports_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/low/low.cpp \\(layer low\\): includes adaptsph/high.hpp of layer 'high'")

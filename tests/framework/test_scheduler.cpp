@@ -51,7 +51,7 @@ TEST(Scheduler, RunsStagesInPipelineOrderWhateverTheDeckOrder) {
     sch.add(*m, d, "m");
   }
   Simulation sim = make_sim();
-  for (Stage s : kAllStages) sch.run_stage(s, sim);
+  for (const StageInfo& s : kStages) sch.run_stage(s.stage, sim);
   EXPECT_EQ(log, (std::vector<std::string>{"eos@equation_of_state", "force@acceleration", "out@output"}));
 }
 
@@ -96,12 +96,12 @@ TEST(Scheduler, AllocatesOnlyDeclaredFields) {
 TEST(Scheduler, TimingCountsCallsAndWritesCsv) {
   std::vector<std::string> log;
   ModuleDeclaration d;
-  d.runs_at(Stage::diagnostics);
+  d.runs_at(Stage::monitors);
   Recorder r("r", log, d);
   Scheduler sch;
   sch.add(r, d, "output/test [Outputs/x]");
   Simulation sim = make_sim();
-  for (int i = 0; i < 7; ++i) sch.run_stage(Stage::diagnostics, sim);
+  for (int i = 0; i < 7; ++i) sch.run_stage(Stage::monitors, sim);
   fs::path csv = fs::temp_directory_path() / ("adaptsph-timing-" + std::to_string(::getpid()) + ".csv");
   std::ostringstream table;
   sch.report_timing(table, csv);
@@ -111,7 +111,7 @@ TEST(Scheduler, TimingCountsCallsAndWritesCsv) {
   std::getline(in, header);
   std::getline(in, row);
   EXPECT_EQ(header, "stage,module,calls,seconds");
-  EXPECT_EQ(row.rfind("diagnostics,\"output/test [Outputs/x]\",7,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("monitors,\"output/test [Outputs/x]\",7,", 0), 0u) << row;
   fs::remove(csv);
 }
 

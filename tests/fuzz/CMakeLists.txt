@@ -47,11 +47,11 @@ message(STATUS "deck fuzzer: building fuzz_deck with ${ADAPTSPH_CLANGXX}")
 
 set(FUZZ_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_deck.cpp
-  ${PROJECT_SOURCE_DIR}/framework/src/deck.cpp
-  ${PROJECT_SOURCE_DIR}/framework/src/diagnostics.cpp
-  ${PROJECT_SOURCE_DIR}/framework/src/values.cpp
-  ${PROJECT_SOURCE_DIR}/framework/src/units.cpp
-  ${PROJECT_SOURCE_DIR}/framework/src/schema.cpp)
+  ${PROJECT_SOURCE_DIR}/framework/src/input/deck.cpp
+  ${PROJECT_SOURCE_DIR}/framework/src/input/diagnostics.cpp
+  ${PROJECT_SOURCE_DIR}/framework/src/input/values.cpp
+  ${PROJECT_SOURCE_DIR}/framework/src/input/units.cpp
+  ${PROJECT_SOURCE_DIR}/framework/src/input/schema.cpp)
 set(FUZZ_INCLUDES -I${PROJECT_SOURCE_DIR}/framework/include)
 if(NOT MUPARSER_INCLUDE_DIR STREQUAL "/usr/include")  # never -I a system directory
   list(APPEND FUZZ_INCLUDES -I${MUPARSER_INCLUDE_DIR})

@@ -1,4 +1,4 @@
-// The SPH kernels (modules/kernels) and the Kernel table (framework/src/kernel.cpp).
+// The SPH kernels (modules/kernels) and the Kernel table (framework/src/model/kernel.cpp).
 //
 // The modules are loaded from the built library through ModuleLoader/Registry, as a deck's
 // [Kernel] block loads them. For every kernel and dimension 2 and 3:

@@ -1,4 +1,4 @@
-// Split patterns (framework/src/split_pattern.cpp) and the refinement_pattern modules
+// Split patterns (framework/src/adaptivity/split_pattern.cpp) and the refinement_pattern modules
 // (modules/adaptivity/patterns.cpp), loaded from the built libraries as a deck loads them.
 //
 // References that do not come from the code under test:

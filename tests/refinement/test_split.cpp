@@ -1,4 +1,4 @@
-// split_particles (framework/src/refinement.cpp): what refinement does to a body, checked against
+// split_particles (framework/src/adaptivity/refinement.cpp): what refinement does to a body, checked against
 // what the paper says is exact (Sect. 3.1). Children copy the parent's velocity, so mass, linear
 // and angular momentum and kinetic energy are conserved to round-off when the pattern's mass
 // centroid is the parent's position; the density of a uniform body is reproduced exactly by the

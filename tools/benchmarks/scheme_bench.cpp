@@ -46,13 +46,12 @@ struct Scene {
   std::unique_ptr<Plan> plan;
   std::unique_ptr<Simulation> sim;
 
-  Module& continuity() { return *plan->scheme.at(1); }
-  Module& momentum() { return *plan->scheme.at(2); }
+  Module& continuity() { return *plan->framework_modules.at(1); }
+  Module& momentum() { return *plan->framework_modules.at(2); }
 
   void forces_through_scheduler() {
-    for (Stage s : {Stage::neighbour_search, Stage::density, Stage::equation_of_state, Stage::strength, Stage::damage,
-                    Stage::acceleration, Stage::contact})
-      plan->scheduler.run_stage(s, *sim);
+    for (const StageInfo& s : kStages)
+      if (s.part == StepPart::forces) plan->scheduler.run_stage(s.stage, *sim);
   }
 };
 
@@ -92,7 +91,7 @@ std::unique_ptr<Scene> make_scene(const Deck& deck) {
   sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
   sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
   for (auto& m : plan.modules) m.module->setup(sim);
-  for (auto& m : plan.scheme) m->setup(sim);
+  for (auto& m : plan.framework_modules) m->setup(sim);
   // One evaluation with a small step, so stresses and rates are not all zero; then dt = 0 keeps
   // the state fixed while timing.
   sim.dt = 1e-9;
@@ -385,12 +384,12 @@ void BM_Dispatch_Scheduler(benchmark::State& state) {
   Scheduler sched;
   for (std::size_t k = 0; k < n; ++k) {
     ModuleDeclaration d;
-    d.runs_at(kAllStages[k % std::size(kAllStages)]);
+    d.runs_at(kStages[k % std::size(kStages)].stage);
     sched.add(modules[k], d, "trivial " + std::to_string(k));
   }
   Simulation sim(ProblemSettings{}, DeckVariables{});
   for (auto _ : state)
-    for (Stage s : kAllStages) sched.run_stage(s, sim);
+    for (const StageInfo& s : kStages) sched.run_stage(s.stage, sim);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));  // module calls
 }
 
@@ -403,14 +402,14 @@ void BM_Dispatch_Direct(benchmark::State& state) {
 }
 
 /// One step of the real modules with dt = 0 (the state does not move), as run() drives it:
-/// 12 run_stage calls, each scanning the task list and timing every module it runs.
+/// 13 run_stage calls, each scanning the task list and timing every module it runs.
 void step_through_scheduler(Scene& s) {
   Scheduler& sched = s.plan->scheduler;
   Simulation& sim = *s.sim;
   sched.run_stage(Stage::predict, sim);
   s.forces_through_scheduler();
-  for (Stage st : {Stage::integration, Stage::refinement, Stage::coarsening, Stage::diagnostics, Stage::output})
-    sched.run_stage(st, sim);
+  for (const StageInfo& st : kStages)
+    if (st.part > StepPart::forces) sched.run_stage(st.stage, sim);
 }
 
 /// The same step hard-wired: each module's run() called directly in stage order, no scheduler.
@@ -420,7 +419,7 @@ struct HardWired {
     std::vector<std::pair<Stage, Module*>> all;
     for (auto& m : s.plan->modules)
       for (const auto& use : m.declaration.stages()) all.push_back({use.stage, m.module.get()});
-    for (auto& m : s.plan->scheme) {
+    for (auto& m : s.plan->framework_modules) {
       ModuleDeclaration d;
       m->declare(d);
       for (const auto& use : d.stages()) all.push_back({use.stage, m.get()});

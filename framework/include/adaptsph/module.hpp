@@ -4,6 +4,8 @@
 #include <adaptsph/particles.hpp>
 #include <adaptsph/schema.hpp>
 
+#include <cstddef>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -12,7 +14,7 @@ namespace adaptsph {
 
 class Simulation;
 
-/// The stages of one time step, in the order they run (ARCHITECTURE.md, "The time step").
+/// The stages of one time step, in the order they run (docs/architecture.md, "The time step").
 enum class Stage {
   predict,           ///< first half of the integrator: half kick and drift
   neighbour_search,
@@ -25,13 +27,52 @@ enum class Stage {
   integration,       ///< second half of the integrator, fixed and prescribed particles
   refinement,        ///< Sect. 3.1
   coarsening,        ///< Sect. 3.2
-  diagnostics,
+  monitors,          ///< per-step scalars: sums, reactions, histories
   output,
 };
-inline constexpr Stage kAllStages[] = {
-    Stage::predict,  Stage::neighbour_search, Stage::density,     Stage::equation_of_state, Stage::strength,
-    Stage::damage,   Stage::acceleration,     Stage::contact,     Stage::integration,       Stage::refinement,
-    Stage::coarsening, Stage::diagnostics,    Stage::output};
+
+/// Which part of a step a stage belongs to. The run loop runs the parts in this order; the
+/// `forces` part also runs once before the first step, so the initial state has its rates.
+enum class StepPart {
+  kick_drift,  ///< predict
+  forces,      ///< from the neighbour search to contact; fields flagged reset_each_step start at zero
+  kick,        ///< integration
+  adapt,       ///< refinement and coarsening, which change the particle set
+  record,      ///< monitors and output
+};
+
+struct StageInfo {
+  Stage stage;
+  const char* name;
+  StepPart part;
+};
+
+/// Every stage with its name and part, in running order: the one list the scheduler, the run
+/// loop, the timing report and the documentation take the stages from.
+inline constexpr StageInfo kStages[] = {
+    {Stage::predict, "predict", StepPart::kick_drift},
+    {Stage::neighbour_search, "neighbour_search", StepPart::forces},
+    {Stage::density, "density", StepPart::forces},
+    {Stage::equation_of_state, "equation_of_state", StepPart::forces},
+    {Stage::strength, "strength", StepPart::forces},
+    {Stage::damage, "damage", StepPart::forces},
+    {Stage::acceleration, "acceleration", StepPart::forces},
+    {Stage::contact, "contact", StepPart::forces},
+    {Stage::integration, "integration", StepPart::kick},
+    {Stage::refinement, "refinement", StepPart::adapt},
+    {Stage::coarsening, "coarsening", StepPart::adapt},
+    {Stage::monitors, "monitors", StepPart::record},
+    {Stage::output, "output", StepPart::record},
+};
+constexpr bool stages_in_running_order() {
+  for (std::size_t k = 0; k < std::size(kStages); ++k) {
+    if (static_cast<std::size_t>(kStages[k].stage) != k) return false;
+    if (k > 0 && kStages[k].part < kStages[k - 1].part) return false;
+  }
+  return static_cast<std::size_t>(Stage::output) + 1 == std::size(kStages);
+}
+static_assert(stages_in_running_order(), "kStages lists every Stage once, in enum order, parts in order");
+
 ADAPTSPH_API const char* to_string(Stage s);
 
 /// What a module tells the scheduler about itself: when it runs and which fields it touches.

@@ -52,14 +52,17 @@ class ADAPTSPH_API Plan {
   ProblemSettings settings;
   DeckVariables variables;
   std::vector<ModuleInstance> modules;  ///< geometry first, then conditions, then in deck order
-  /// What the framework adds: for decks with [Materials] the SPH scheme (neighbour search,
-  /// continuity, momentum), for decks with [Refinement] its driver. Set up after the deck's modules.
-  std::vector<std::unique_ptr<Module>> scheme;
+  /// What the framework adds, in this order: the neighbour search (decks with materials, modules
+  /// that use neighbours, or adaptivity), continuity and momentum (decks with [Materials]), the
+  /// refinement and coarsening drivers (decks with [Refinement], [Coarsening]). Set up after the
+  /// deck's modules.
+  std::vector<std::unique_ptr<Module>> framework_modules;
   const KernelModule* kernel = nullptr;  ///< the [Kernel] module, if any
   double neighbour_skin = 0.1;
   Scheduler scheduler;
 
  private:
+  friend class PlanBuilder;
   std::deque<Params> block_params_;  ///< framework blocks' parameters, referenced by modules
 };
 

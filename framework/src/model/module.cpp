@@ -6,24 +6,7 @@ namespace adaptsph {
 
 Module::~Module() = default;
 
-const char* to_string(Stage s) {
-  switch (s) {
-    case Stage::predict: return "predict";
-    case Stage::neighbour_search: return "neighbour_search";
-    case Stage::density: return "density";
-    case Stage::equation_of_state: return "equation_of_state";
-    case Stage::strength: return "strength";
-    case Stage::damage: return "damage";
-    case Stage::acceleration: return "acceleration";
-    case Stage::contact: return "contact";
-    case Stage::integration: return "integration";
-    case Stage::refinement: return "refinement";
-    case Stage::coarsening: return "coarsening";
-    case Stage::diagnostics: return "diagnostics";
-    case Stage::output: return "output";
-  }
-  return "?";
-}
+const char* to_string(Stage s) { return kStages[static_cast<std::size_t>(s)].name; }
 
 ModuleDeclaration& ModuleDeclaration::initialises(std::vector<std::string> f) {
   initialised_.insert(initialised_.end(), f.begin(), f.end());

@@ -1,4 +1,4 @@
-#include <adaptsph/reference.hpp>
+#include <adaptsph/module_reference.hpp>
 #include <adaptsph/setup.hpp>
 
 #include <iomanip>

@@ -11,11 +11,6 @@
 
 namespace adaptsph {
 
-RunError::~RunError() = default;
-
-Simulation::Simulation(ProblemSettings settings, DeckVariables variables)
-    : particles(settings.dimension), settings_(std::move(settings)), variables_(std::move(variables)) {}
-
 void Scheduler::add(Module& module, const ModuleDeclaration& decl, std::string label) {
   entries_.push_back({&module, decl, label});
   for (const auto& use : decl.stages()) tasks_.push_back({use.stage, &module, label});

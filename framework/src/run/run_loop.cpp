@@ -1,0 +1,133 @@
+// run(): a plan from its set-up to its end time, step by step, and the checks that stop a run
+// that has gone unstable.
+#include <adaptsph/setup.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace adaptsph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Times and steps in diagnoses: std::to_string would print a 1e-8 s step as 0.000000.
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", t);
+  return buf;
+}
+
+// Stops the run at the first particle whose state is not finite, naming it.
+void check_finite(const Simulation& sim) {
+  const Particles& p = sim.particles;
+  for (const char* name : {"position", "velocity"}) {
+    const FieldArray& f = p.field(name);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int c = 0; c < f.components; ++c)
+        if (!std::isfinite(f.at(i)[c]))
+          throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": particle id " +
+                         std::to_string(p.id[i]) + " has a non-finite " + name +
+                         "; the run is unstable (reduce the time step or check the material data)");
+  }
+}
+
+}  // namespace
+
+RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
+  auto wall_start = std::chrono::steady_clock::now();
+  Simulation sim(plan.settings, plan.variables);
+  sim.set_log(log);
+  for (const auto& spec : plan.scheduler.fields()) sim.particles.add_field(spec);
+  std::error_code ec;
+  fs::create_directories(sim.output_directory(), ec);
+  if (ec) throw RunError("cannot create output directory '" + sim.output_directory().string() + "': " + ec.message());
+
+  std::vector<FieldArray*> reset;
+  auto prepare_reset = [&] {
+    reset.clear();
+    for (const auto& name : sim.particles.field_names()) {
+      FieldArray& f = sim.particles.field(name);
+      if (f.spec.reset_each_step) reset.push_back(&f);
+    }
+  };
+  auto run_part = [&](StepPart part) {
+    if (part == StepPart::forces)
+      for (FieldArray* f : reset) std::fill(f->data.begin(), f->data.end(), 0.0);
+    for (const StageInfo& s : kStages) {
+      if (s.part != part) continue;
+      plan.scheduler.run_stage(s.stage, sim);
+      if (observer) observer(s.stage, sim);
+    }
+  };
+  auto finish_all = [&] {
+    for (auto& m : plan.modules) m.module->finish(sim);
+    for (auto& m : plan.framework_modules) m->finish(sim);
+  };
+  if (plan.kernel) {
+    sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
+    sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
+  }
+
+  try {
+    for (auto& m : plan.modules) m.module->setup(sim);
+    for (auto& m : plan.framework_modules) m->setup(sim);
+    prepare_reset();
+    if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
+    log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
+        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s\n";
+    run_part(StepPart::forces);
+    run_part(StepPart::record);
+    const double end = plan.settings.end_time;
+    double first_dt = 0.0;
+    while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
+      double dt = std::numeric_limits<double>::infinity();
+      std::string limiter;
+      auto consider = [&](const Module& m, const std::string& label) {
+        double d = m.stable_time_step(sim);
+        if (d < dt) {
+          dt = d;
+          limiter = label;
+        }
+      };
+      for (auto& m : plan.modules) consider(*m.module, m.label());
+      for (std::size_t k = 0; k < plan.framework_modules.size(); ++k) consider(*plan.framework_modules[k], "the SPH scheme (CFL)");
+      if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
+      if (first_dt == 0.0) first_dt = dt;
+      // A step a million times smaller than the first means the state is blowing up.
+      if (!(dt > 1e-6 * first_dt))
+        throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) +
+                       ": the time step collapsed to " + seconds(dt) + " (first step " + seconds(first_dt) +
+                       "), limited by " + limiter +
+                       "; the run is unstable (see the last output for where)");
+      sim.dt = std::min(dt, end - sim.time);
+      run_part(StepPart::kick_drift);
+      run_part(StepPart::forces);
+      run_part(StepPart::kick);
+      sim.time += sim.dt;
+      ++sim.step;
+      check_finite(sim);
+      run_part(StepPart::adapt);
+      if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
+      run_part(StepPart::record);
+    }
+  } catch (...) {
+    finish_all();
+    throw;
+  }
+  finish_all();
+  RunSummary r;
+  r.steps = sim.step;
+  r.time = sim.time;
+  r.particles = sim.particles.size();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time\n";
+  plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
+  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << '\n';
+  return r;
+}
+
+}  // namespace adaptsph

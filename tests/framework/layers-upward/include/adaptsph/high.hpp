@@ -1,0 +1,3 @@
+#pragma once
+// An upper layer.
+#include <adaptsph/low.hpp>

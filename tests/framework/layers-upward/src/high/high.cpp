@@ -1,0 +1,2 @@
+#include <adaptsph/high.hpp>
+#include "../low/low_private.hpp"

@@ -1,0 +1,2 @@
+// Wrong on purpose: the lower layer reaches up.
+#include <adaptsph/high.hpp>
