@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
 namespace adaptsph::contact {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // An orthonormal frame (a, b, axis) for a unit axis.
 std::pair<Vec3, Vec3> frame_around(const Vec3& axis) { return in_plane_axes(axis); }
@@ -91,7 +91,7 @@ TriangleMesh make_cylinder(const Vec3& centre, const Vec3& axis, double radius, 
   for (int end = 0; end < 2; ++end) {
     Vec3 c = centre + ((end - 0.5) * length) * n;
     for (int i = 0; i < s; ++i) {
-      double phi = 2 * kPi * i / s;
+      double phi = 2 * std::numbers::pi * i / s;
       m.vertices.push_back(c + (radius * std::cos(phi)) * a + (radius * std::sin(phi)) * b);
     }
   }
@@ -113,10 +113,10 @@ TriangleMesh make_torus(const Vec3& centre, const Vec3& axis, double major, doub
   TriangleMesh m;
   const int S = std::max(segments, 3), T = std::max(tube, 3);
   for (int i = 0; i < S; ++i) {
-    double phi = 2 * kPi * i / S;
+    double phi = 2 * std::numbers::pi * i / S;
     Vec3 radial = std::cos(phi) * a + std::sin(phi) * b;
     for (int j = 0; j < T; ++j) {
-      double theta = 2 * kPi * j / T;
+      double theta = 2 * std::numbers::pi * j / T;
       m.vertices.push_back(centre + (major + minor * std::cos(theta)) * radial + (minor * std::sin(theta)) * n);
     }
   }
@@ -151,7 +151,7 @@ Polygon circle_outline(double cx, double cy, double radius, int segments) {
   Polygon p;
   const int s = std::max(segments, 3);
   for (int i = 0; i < s; ++i) {
-    double phi = 2 * kPi * i / s;
+    double phi = 2 * std::numbers::pi * i / s;
     p.push_back({cx + radius * std::cos(phi), cy + radius * std::sin(phi)});
   }
   return p;
@@ -161,7 +161,7 @@ Polygon cutting_tool_outline(double rake, double clearance, double r, double L, 
   // Unit directions from the sharp tip along the faces.
   const double rx = std::sin(rake), ry = std::cos(rake);             // rake face, upwards
   const double cx = std::cos(clearance), cy = std::sin(clearance);   // clearance face, towards +x
-  const double wedge = kPi / 2 - rake - clearance;                   // wedge angle beta
+  const double wedge = std::numbers::pi / 2 - rake - clearance;                   // wedge angle beta
   if (!(wedge > 0)) throw std::invalid_argument("rake_angle + clearance_angle must be below 90 degrees");
   Polygon p;
   if (r <= 0) {
@@ -178,7 +178,7 @@ Polygon cutting_tool_outline(double rake, double clearance, double r, double L, 
     p.push_back({rx * L, ry * L});
     const double a0 = std::atan2(ry * t - oy, rx * t - ox), a1 = std::atan2(cy * t - oy, cx * t - ox);
     double sweep = a1 - a0;
-    while (sweep < 0) sweep += 2 * kPi;  // counter-clockwise from the rake to the clearance tangent point
+    while (sweep < 0) sweep += 2 * std::numbers::pi;  // counter-clockwise from the rake to the clearance tangent point
     const int s = std::max(arc_segments, 1);
     for (int i = 0; i <= s; ++i) {
       double a = a0 + sweep * i / s;

@@ -20,12 +20,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace adaptsph::contact {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 Vec3 to3(const std::vector<double>& v) { return {v.size() > 0 ? v[0] : 0.0, v.size() > 1 ? v[1] : 0.0, v.size() > 2 ? v[2] : 0.0}; }
 

@@ -4,10 +4,12 @@
 //   sigma_2 = 10 / (7 pi), sigma_3 = 1 / pi.
 #include "kernels.hpp"
 
+#include <numbers>
+
 namespace adaptsph::kernels {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
 
 class CubicSpline : public KernelModule {
  public:
@@ -29,7 +31,7 @@ class CubicSpline : public KernelModule {
     }
     return 0.0;
   }
-  double normalisation(int d) const override { return pick(d, 10.0 / (7.0 * kPi), 1.0 / kPi, "cubic_spline"); }
+  double normalisation(int d) const override { return pick(d, 10.0 / (7.0 * pi), 1.0 / pi, "cubic_spline"); }
 };
 
 }  // namespace

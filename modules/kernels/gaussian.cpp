@@ -14,11 +14,12 @@
 #include "kernels.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace adaptsph::kernels {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
 
 class Gaussian : public KernelModule {
  public:
@@ -28,7 +29,7 @@ class Gaussian : public KernelModule {
   double shape_derivative(double q) const override { return q < 2.0 ? -2.0 * q * std::exp(-q * q) : 0.0; }
   double normalisation(int d) const override {
     const double e4 = std::exp(-4.0);
-    return pick(d, 1.0 / (kPi * (1.0 - e4)), 1.0 / (std::pow(kPi, 1.5) * std::erf(2.0) - 4.0 * kPi * e4), "gaussian");
+    return pick(d, 1.0 / (pi * (1.0 - e4)), 1.0 / (std::pow(pi, 1.5) * std::erf(2.0) - 4.0 * pi * e4), "gaussian");
   }
 };
 

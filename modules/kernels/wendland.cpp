@@ -8,10 +8,12 @@
 //   C4: sigma_2 = 9 / (4 pi),  sigma_3 = 495 / (256 pi)
 #include "kernels.hpp"
 
+#include <numbers>
+
 namespace adaptsph::kernels {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
 
 class WendlandC2 : public KernelModule {
  public:
@@ -27,7 +29,7 @@ class WendlandC2 : public KernelModule {
     const double t = 1.0 - 0.5 * q;
     return -5.0 * q * t * t * t;
   }
-  double normalisation(int d) const override { return pick(d, 7.0 / (4.0 * kPi), 21.0 / (16.0 * kPi), "wendland_c2"); }
+  double normalisation(int d) const override { return pick(d, 7.0 / (4.0 * pi), 21.0 / (16.0 * pi), "wendland_c2"); }
 };
 
 class WendlandC4 : public KernelModule {
@@ -45,7 +47,7 @@ class WendlandC4 : public KernelModule {
     return -14.0 / 3.0 * q * t2 * t2 * t * (1.0 + 5.0 * s);
   }
   double normalisation(int d) const override {
-    return pick(d, 9.0 / (4.0 * kPi), 495.0 / (256.0 * kPi), "wendland_c4");
+    return pick(d, 9.0 / (4.0 * pi), 495.0 / (256.0 * pi), "wendland_c4");
   }
 };
 

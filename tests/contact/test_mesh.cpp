@@ -7,13 +7,15 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 using namespace adaptsph;
 using namespace adaptsph::contact;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+
+using std::numbers::pi;
 namespace fs = std::filesystem;
 
 fs::path temp_file(const std::string& name) {
@@ -162,10 +164,10 @@ TEST(GeneratedMeshes, ClosedVolumesAndAreasMatchTheShapes) {
   TriangleMesh cyl = make_cylinder({0, 0, 0}, {1, 1, 0}, r, L, s);
   EXPECT_EQ(closedness_problem(cyl), "");
   MassProperties c = mass_properties(cyl);
-  const double polygon = 0.5 * s * r * r * std::sin(2 * kPi / s);
+  const double polygon = 0.5 * s * r * r * std::sin(2 * pi / s);
   EXPECT_NEAR(c.volume, polygon * L, 1e-12);
-  EXPECT_NEAR(c.volume / (kPi * r * r * L), 1.0, 2e-3);
-  EXPECT_NEAR(surface_area(cyl) / (2 * kPi * r * L + 2 * kPi * r * r), 1.0, 2e-3);
+  EXPECT_NEAR(c.volume / (pi * r * r * L), 1.0, 2e-3);
+  EXPECT_NEAR(surface_area(cyl) / (2 * pi * r * L + 2 * pi * r * r), 1.0, 2e-3);
 
   // Torus, 96 x 48 segments: volume 2 pi^2 R r^2 less the polygons' deficit, about
   // (2 pi^2 / 3) (1 / S^2 + 1 / T^2) = 0.36 %; area 4 pi^2 R r within 0.2 %.
@@ -173,8 +175,8 @@ TEST(GeneratedMeshes, ClosedVolumesAndAreasMatchTheShapes) {
   TriangleMesh torus = make_torus({0, 0, 1}, {0, 0, 1}, Rm, rm, 96, 48);
   EXPECT_EQ(closedness_problem(torus), "");
   MassProperties t = mass_properties(torus);
-  EXPECT_NEAR(t.volume / (2 * kPi * kPi * Rm * rm * rm), 1.0 - 2 * kPi * kPi / 3 * (1.0 / (96 * 96) + 1.0 / (48 * 48)), 3e-4);
-  EXPECT_NEAR(surface_area(torus) / (4 * kPi * kPi * Rm * rm), 1.0, 2e-3);
+  EXPECT_NEAR(t.volume / (2 * pi * pi * Rm * rm * rm), 1.0 - 2 * pi * pi / 3 * (1.0 / (96 * 96) + 1.0 / (48 * 48)), 3e-4);
+  EXPECT_NEAR(surface_area(torus) / (4 * pi * pi * Rm * rm), 1.0, 2e-3);
   EXPECT_NEAR(t.centroid[2], 1.0, 1e-12);
   // I_zz = M (R^2 + 3 r^2 / 4) for the ring torus.
   EXPECT_NEAR(t.inertia[8] / (t.volume * (Rm * Rm + 0.75 * rm * rm)), 1.0, 3e-3);
@@ -184,13 +186,13 @@ TEST(GeneratedMeshes, ClosedVolumesAndAreasMatchTheShapes) {
 }
 
 TEST(GeneratedMeshes, CuttingToolOutline) {
-  const double gamma = 6 * kPi / 180, alpha = 7 * kPi / 180, r = 0.02, L = 1.0;
+  const double gamma = 6 * pi / 180, alpha = 7 * pi / 180, r = 0.02, L = 1.0;
   Polygon p = cutting_tool_outline(gamma, alpha, r, L, 32);
   TriangleMesh tool = extrude(p, -0.5, 0.5);
   EXPECT_EQ(closedness_problem(tool), "");
   EXPECT_GT(mass_properties(tool).volume, 0);
   // Every arc point is r from the circle centre on the wedge's bisector, r / sin(beta / 2) from the tip.
-  const double beta = kPi / 2 - gamma - alpha;
+  const double beta = pi / 2 - gamma - alpha;
   const double bx = std::sin(gamma) + std::cos(alpha), by = std::cos(gamma) + std::sin(alpha), bn = std::hypot(bx, by);
   const double ox = r / std::sin(beta / 2) * bx / bn, oy = r / std::sin(beta / 2) * by / bn;
   double lowest = 1e9;
@@ -204,7 +206,7 @@ TEST(GeneratedMeshes, CuttingToolOutline) {
   // Sharp tool: the tip itself is a vertex.
   Polygon sharp = cutting_tool_outline(gamma, alpha, 0.0, L, 8);
   EXPECT_EQ(sharp.size(), 3u);
-  EXPECT_THROW(cutting_tool_outline(60 * kPi / 180, 40 * kPi / 180, 0, L, 8), std::invalid_argument);
+  EXPECT_THROW(cutting_tool_outline(60 * pi / 180, 40 * pi / 180, 0, L, 8), std::invalid_argument);
 }
 
 TEST(MeshFiles, StlRoundTripAndObj) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 using namespace adaptsph;
@@ -253,8 +254,8 @@ TEST(Box, CircularHoleIsRemoved) {
     auto q = pos(p, i);
     EXPECT_GE((q[0] - xc) * (q[0] - xc) + (q[1] - yc) * (q[1] - yc), r * r) << i;
   }
-  const double area = 20e-3 * 10e-3 - M_PI * r * r;
-  EXPECT_NEAR(total_mass(p), kRho * area, kRho * 2 * M_PI * r * kS / 2);
+  const double area = 20e-3 * 10e-3 - std::numbers::pi * r * r;
+  EXPECT_NEAR(total_mass(p), kRho * area, kRho * 2 * std::numbers::pi * r * kS / 2);
   // Ids stay consecutive: the removed particles are never created.
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p.id[i], static_cast<std::int64_t>(i));
 }

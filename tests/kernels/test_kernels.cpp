@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -28,7 +29,8 @@ using namespace adaptsph;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
+
 const std::vector<std::string> kKernels = {"gaussian", "cubic_spline", "wendland_c2", "wendland_c4"};
 
 /// The registry with the real kernel library loaded once for the whole test program.
@@ -61,8 +63,8 @@ Created create(const std::string& name, int dimension) {
   return c;
 }
 
-double surface_area_unit(int d) { return d == 2 ? 2 * kPi : 4 * kPi; }          // S_d: |unit sphere|
-double ball_volume(int d, double r) { return d == 2 ? kPi * r * r : 4.0 / 3.0 * kPi * r * r * r; }
+double surface_area_unit(int d) { return d == 2 ? 2 * pi : 4 * pi; }          // S_d: |unit sphere|
+double ball_volume(int d, double r) { return d == 2 ? pi * r * r : 4.0 / 3.0 * pi * r * r * r; }
 double power(double x, int d) { return d == 2 ? x * x : x * x * x; }
 
 /// int_0^R f(r) S_d r^(d-1) dr by composite 4-point Gauss-Legendre on `intervals` equal pieces.

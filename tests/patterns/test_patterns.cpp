@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 #include <regex>
 #include <stdexcept>
@@ -30,7 +31,8 @@ using namespace adaptsph;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
+
 constexpr double kTwoThirds = 2.0 / 3.0;
 
 Registry& registry() {
@@ -161,9 +163,9 @@ TEST(KernelOverlap, ConcentricGaussianMatchesClosedForm) {
     const double sigma = (*g).normalisation(dim);
     for (double alpha : {1.0, 0.85, 0.5, 1.3}) {
       const double c = 1.0 + 1.0 / (alpha * alpha), R = 2.0 * std::min(1.0, alpha);
-      const double radial = dim == 2 ? kPi / c * (1.0 - std::exp(-c * R * R))
-                                     : 4.0 * kPi *
-                                           (std::sqrt(kPi) / (4.0 * std::pow(c, 1.5)) * std::erf(std::sqrt(c) * R) -
+      const double radial = dim == 2 ? pi / c * (1.0 - std::exp(-c * R * R))
+                                     : 4.0 * pi *
+                                           (std::sqrt(pi) / (4.0 * std::pow(c, 1.5)) * std::erf(std::sqrt(c) * R) -
                                             R / (2.0 * c) * std::exp(-c * R * R));
       const double exact = sigma * sigma / std::pow(alpha, dim) * radial;
       const double got = kernel_overlap(*g, dim, 0.0, 1.0, alpha);
@@ -182,7 +184,7 @@ TEST(KernelOverlap, SeparatedGaussiansMatchClosedForm) {
     for (double h2 : {1.0, 0.85, 0.6})
       for (double d : {1e-3, 0.1, 0.4, 1.0, 2.0, 3.0}) {
         const double s = 1.0 + h2 * h2;
-        const double exact = std::pow(kPi * h2 * h2 / s, 0.5 * dim) * std::exp(-d * d / s) / std::pow(h2, dim);
+        const double exact = std::pow(pi * h2 * h2 / s, 0.5 * dim) * std::exp(-d * d / s) / std::pow(h2, dim);
         const double got = kernel_overlap(g, dim, d, 1.0, h2, 32);
         worst = std::max(worst, std::abs(got / exact - 1.0));
         EXPECT_NEAR(got / exact, 1.0, 1e-9) << dim << "D h2 " << h2 << " d " << d;
@@ -208,7 +210,7 @@ TEST(KernelOverlap, SumRuleOverSeparations) {
           const double mid = (p + 0.5) * top / pieces, half = 0.5 * top / pieces;
           for (int j = 0; j < 4; ++j) {
             const double d = mid + half * x[j];
-            total += half * w[j] * (dim == 2 ? 2 * kPi * d : 4 * kPi * d * d) * kernel_overlap(*k, dim, d, 1.0, alpha);
+            total += half * w[j] * (dim == 2 ? 2 * pi * d : 4 * pi * d * d) * kernel_overlap(*k, dim, d, 1.0, alpha);
           }
         }
         std::printf("[measured] sum rule %s %dD alpha %.2f: %.12f\n", name, dim, alpha, total);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -19,7 +20,7 @@ using namespace adaptsph;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
 
 const KernelModule& kernel_module(int dimension) {
   static Registry* registry = [] {
@@ -52,7 +53,7 @@ SplitPattern hexagonal_with_centre(double eps, double alpha, double centre_fract
   s.offsets.push_back({0.0, 0.0, 0.0});
   s.lambda.push_back(centre_fraction);
   for (int k = 0; k < 6; ++k) {
-    s.offsets.push_back({0.5 * eps * std::cos(kPi / 3 * k), 0.5 * eps * std::sin(kPi / 3 * k), 0.0});
+    s.offsets.push_back({0.5 * eps * std::cos(pi / 3 * k), 0.5 * eps * std::sin(pi / 3 * k), 0.0});
     s.lambda.push_back((1.0 - centre_fraction) / 6.0);
   }
   s.alpha = alpha;

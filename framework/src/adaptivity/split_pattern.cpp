@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace adaptsph {
@@ -27,7 +28,6 @@ RefinementPatternModule::~RefinementPatternModule() = default;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxOrder = 128;
 
 struct Rule {
@@ -43,7 +43,7 @@ const Rule& gauss_legendre(int n) {
       r.x.resize(m);
       r.w.resize(m);
       for (int i = 0; i < m; ++i) {
-        double z = std::cos(kPi * (i + 0.75) / (m + 0.5)), dp = 1.0;
+        double z = std::cos(std::numbers::pi * (i + 0.75) / (m + 0.5)), dp = 1.0;
         for (int it = 0; it < 100; ++it) {
           double p0 = 1.0, p1 = z;
           for (int k = 2; k <= m; ++k) {
@@ -101,7 +101,7 @@ double concentric(const Scaled& w1, const Scaled& w2, int dimension, const Rule&
       sum += g.w[i] * len * (dimension == 2 ? r : r * r) * w1(r) * w2(r);
     }
   }
-  return (dimension == 2 ? 2.0 * kPi : 4.0 * kPi) * sum;
+  return (dimension == 2 ? 2.0 * std::numbers::pi : 4.0 * std::numbers::pi) * sum;
 }
 
 double overlap_2d(const Scaled& w1, const Scaled& w2, double d, const Rule& g) {
@@ -111,7 +111,7 @@ double overlap_2d(const Scaled& w1, const Scaled& w2, double d, const Rule& g) {
   // around centre 2; 0 when it passes outside, pi when it lies inside.
   auto meets = [d](double r, double rho) {
     const double c = (r * r + d * d - rho * rho) / (2.0 * r * d);
-    return c >= 1.0 ? 0.0 : c <= -1.0 ? kPi : std::acos(c);
+    return c >= 1.0 ? 0.0 : c <= -1.0 ? std::numbers::pi : std::acos(c);
   };
   auto arc = [&](double r, double t0, double t1) {
     double s = 0.0;
@@ -129,8 +129,8 @@ double overlap_2d(const Scaled& w1, const Scaled& w2, double d, const Rule& g) {
     for (std::size_t i = 0; i < g.x.size(); ++i) {
       // r - a ~ t^2 near t = 0 and b - r ~ (1 - t)^2 near t = 1: sqrt(r - a), sqrt(b - r) are
       // smooth in t.
-      const double sn = std::sin(0.5 * kPi * g.x[i]);
-      const double r = a + len * sn * sn, jacobian = len * 0.5 * kPi * std::sin(kPi * g.x[i]);
+      const double sn = std::sin(0.5 * std::numbers::pi * g.x[i]);
+      const double r = a + len * sn * sn, jacobian = len * 0.5 * std::numbers::pi * std::sin(std::numbers::pi * g.x[i]);
       if (r <= 0.0) continue;
       const double t_joint = meets(r, j2), t_cut = meets(r, r2);
       const double inner = arc(r, 0.0, t_joint) + (t_cut > t_joint ? arc(r, t_joint, t_cut) : 0.0);
@@ -167,7 +167,7 @@ double overlap_3d(const Scaled& w1, const Scaled& w2, double d, const Rule& g) {
       sum += g.w[i] * len * r * w1(r) * inner;
     }
   }
-  return 2.0 * kPi / d * sum;
+  return 2.0 * std::numbers::pi / d * sum;
 }
 
 void check_dimension(int dimension) {
@@ -245,9 +245,9 @@ std::vector<Offset> pattern_offsets(const std::string& pattern, int dimension, d
     }
   } else if (pattern == "triangular" || pattern == "hexagonal") {
     const int n = pattern == "triangular" ? 3 : 6;
-    const double start = pattern == "triangular" ? 0.5 * kPi : 0.0;
+    const double start = pattern == "triangular" ? 0.5 * std::numbers::pi : 0.0;
     for (int k = 0; k < n; ++k) {
-      const double t = start + 2.0 * kPi * k / n;
+      const double t = start + 2.0 * std::numbers::pi * k / n;
       out.push_back({half * std::cos(t), half * std::sin(t), 0.0});
     }
   } else if (pattern == "tetrahedral") {

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace adaptsph {
 
@@ -107,7 +108,7 @@ struct Evaluator {
       bind("t", 0.4127, dim::time);
     }
     values = base;
-    parser.DefineConst("pi", 3.14159265358979323846);
+    parser.DefineConst("pi", std::numbers::pi);
     for (std::size_t i = 0; i < names.size(); ++i) parser.DefineVar(names[i], &values[i]);
     parser.SetExpr(expr);
   }
