@@ -4,6 +4,8 @@
 // tolerance, eq. 32's h against its closed form, and whole families of fresh children giving back
 // their parent exactly (position, mass, h, id). Strategies: sets are disjoint, of eligible
 // particles only, and of the size asked for.
+#include "../support/registry.hpp"
+
 #include <adaptsph/coarsening.hpp>
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/refinement.hpp>
@@ -20,15 +22,7 @@ using namespace adaptsph;
 
 namespace {
 
-Registry& registry() {
-  static Registry* r = [] {
-    auto* reg = new Registry;
-    ModuleLoader loader(*reg);
-    loader.load_providers({{"kernel", "wendland_c4"}, {"coarsening_strategy", "family"}});
-    return reg;
-  }();
-  return *r;
-}
+Registry& registry() { return adaptsph::testing::loaded_registry({{"kernel", "wendland_c4"}, {"coarsening_strategy", "family"}}); }
 
 const KernelModule& kernel_module(int dimension) {
   static const Params none;

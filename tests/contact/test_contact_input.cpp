@@ -1,5 +1,7 @@
 // Bad [Bodies] and [Contact] input is refused by `adaptsph check`, before anything runs, with the
 // deck location and the reason.
+#include "../support/shell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -24,15 +26,10 @@ Result run(const std::string& command, const std::string& deck_text, const std::
   fs::create_directories(dir);
   fs::path deck = dir / (name + ".deck");
   std::ofstream(deck) << deck_text;
-  std::string cmd = std::string(ADAPTSPH_EXE) + " " + command + " " + deck.string() + " Problem/output_directory=" +
-                    (dir / (name + "-out")).string() + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.log.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  using adaptsph::testing::shell_quote;
+  auto sh = adaptsph::testing::run_shell(shell_quote(ADAPTSPH_EXE) + " " + command + " " + shell_quote(deck.string()) +
+                                         " Problem/output_directory=" + shell_quote((dir / (name + "-out")).string()) + " 2>&1");
+  return {sh.status, std::move(sh.output)};
 }
 
 // A small valid 2D scene; `bodies` and `contact` replace its [Bodies] and [Contact] blocks.

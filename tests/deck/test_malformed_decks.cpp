@@ -11,6 +11,8 @@
 //   # note: fragment          some note of the output contains fragment
 //   # args: A=1 B/c=2         overrides passed after the deck (no spaces inside one override)
 // Files under malformed/parts/ are only included by those decks.
+#include "../support/shell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -37,11 +39,7 @@ struct Outcome {
   std::string out;
 };
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using adaptsph::testing::shell_quote;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

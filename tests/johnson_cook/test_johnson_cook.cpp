@@ -10,6 +10,8 @@
 // strain is the equivalent strain minus the elastic part sigma / 3G: the stress on the yield
 // surface solves sigma = sigma_y(e - sigma / 3G, rate, T) (eq. 12), whose root is found here by
 // bisection. Each test prints its largest measured deviation ("[measured] ...").
+#include "../support/registry.hpp"
+
 #include <adaptsph/deck.hpp>
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/scheduler.hpp>
@@ -33,17 +35,10 @@ namespace fs = std::filesystem;
 namespace {
 
 Registry& registry() {
-  static Registry* r = [] {
-    auto* reg = new Registry;
-    ModuleLoader loader(*reg);  // the built-in module directory of this build
-    auto missing = loader.load_providers({{"strength", "johnson_cook"},
-                                          {"strength", "von_mises"},
-                                          {"damage", "johnson_cook"},
-                                          {"damage", "max_plastic_strain"}});
-    for (const auto& m : missing) ADD_FAILURE() << "no library provides " << m.first << "/" << m.second;
-    return reg;
-  }();
-  return *r;
+  return adaptsph::testing::loaded_registry({{"strength", "johnson_cook"},
+                                   {"strength", "von_mises"},
+                                   {"damage", "johnson_cook"},
+                                   {"damage", "max_plastic_strain"}});
 }
 
 // ---- the closed forms ----

@@ -9,6 +9,8 @@
 //   - W and grad W vanish exactly outside the support, W > 0 inside,
 //   - the table matches the analytic kernel, and W(r, h) = W(r/h, 1) / h^d.
 // Each test prints its measured error ("[measured] ..."); tolerances are stated where used.
+#include "../support/registry.hpp"
+
 #include <adaptsph/kernel.hpp>
 #include <adaptsph/module_loader.hpp>
 
@@ -33,19 +35,9 @@ using std::numbers::pi;
 
 const std::vector<std::string> kKernels = {"gaussian", "cubic_spline", "wendland_c2", "wendland_c4"};
 
-/// The registry with the real kernel library loaded once for the whole test program.
 Registry& registry() {
-  static Registry* r = [] {
-    auto* reg = new Registry;
-    ModuleLoader loader(*reg);  // default path: the built-in module directory of this build
-    auto missing = loader.load_providers({{"kernel", "gaussian"},
-                                          {"kernel", "cubic_spline"},
-                                          {"kernel", "wendland_c2"},
-                                          {"kernel", "wendland_c4"}});
-    for (const auto& m : missing) ADD_FAILURE() << "no library provides " << m.first << "/" << m.second;
-    return reg;
-  }();
-  return *r;
+  return adaptsph::testing::loaded_registry(
+      {{"kernel", "gaussian"}, {"kernel", "cubic_spline"}, {"kernel", "wendland_c2"}, {"kernel", "wendland_c4"}});
 }
 
 struct Created {

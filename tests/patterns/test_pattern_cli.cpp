@@ -1,4 +1,6 @@
 // `adaptsph pattern` and `adaptsph pattern-map`, run the way a user runs them.
+#include "../support/shell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -18,22 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output;
-};
+using adaptsph::testing::shell_quote;
+using Result = adaptsph::testing::ShellResult;
 
-Result sh(const std::string& args) {
-  std::string cmd = std::string(ADAPTSPH_EXE) + " " + args + " 2>&1";
-  Result r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result sh(const std::string& args) { return adaptsph::testing::run_shell(shell_quote(ADAPTSPH_EXE) + " " + args + " 2>&1"); }
 
 fs::path temp_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("adaptsph-pattern-" + std::to_string(::getpid()) + "-" + name);

@@ -11,6 +11,8 @@
 //   - the paper (Sect. 4.2): the Gaussian hexagonal and triangular patterns with centre at
 //     eps = 2/3 need alpha above roughly 0.945 for positive optimised masses.
 // Measured values are printed as "[measured] ...".
+#include "../support/registry.hpp"
+
 #include <adaptsph/deck.hpp>
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/refinement.hpp>
@@ -36,17 +38,8 @@ using std::numbers::pi;
 constexpr double kTwoThirds = 2.0 / 3.0;
 
 Registry& registry() {
-  static Registry* r = [] {
-    auto* reg = new Registry;
-    ModuleLoader loader(*reg);
-    auto missing = loader.load_providers({{"kernel", "gaussian"},
-                                          {"kernel", "wendland_c4"},
-                                          {"kernel", "cubic_spline"},
-                                          {"refinement_pattern", "hexagonal"}});
-    for (const auto& m : missing) ADD_FAILURE() << "no library provides " << m.first << "/" << m.second;
-    return reg;
-  }();
-  return *r;
+  return adaptsph::testing::loaded_registry(
+      {{"kernel", "gaussian"}, {"kernel", "wendland_c4"}, {"kernel", "cubic_spline"}, {"refinement_pattern", "hexagonal"}});
 }
 
 /// A kernel module made by the registry, kept with the module that owns it.

@@ -6,6 +6,8 @@
 // changes the measured density by less than the bound stated below, and optimised masses never do
 // worse than equal ones by more than a little (they minimise the integral E of eq. 18, not the
 // density at the particles).
+#include "../support/registry.hpp"
+
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/refinement.hpp>
 
@@ -20,12 +22,7 @@ using namespace adaptsph;
 namespace {
 
 const KernelModule& kernel_module(const std::string& name, int dimension) {
-  static Registry* registry = [] {
-    auto* r = new Registry;
-    ModuleLoader loader(*r);
-    loader.load_providers({{"kernel", "gaussian"}, {"kernel", "wendland_c4"}});
-    return r;
-  }();
+  static Registry* registry = &adaptsph::testing::loaded_registry({{"kernel", "gaussian"}, {"kernel", "wendland_c4"}});
   static std::map<std::pair<std::string, int>, ModulePtr> made;
   static const Params none;
   auto& m = made[{name, dimension}];

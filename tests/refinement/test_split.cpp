@@ -4,6 +4,8 @@
 // centroid is the parent's position; the density of a uniform body is reproduced exactly by the
 // Shepard-normalised interpolation; ids stay unique; the neighbour list is rebuilt and complete.
 // Patterns are built here from their definition (ARCHITECTURE.md, "Adaptivity conventions").
+#include "../support/registry.hpp"
+
 #include <adaptsph/module_loader.hpp>
 #include <adaptsph/refinement.hpp>
 
@@ -23,12 +25,7 @@ namespace {
 using std::numbers::pi;
 
 const KernelModule& kernel_module(int dimension) {
-  static Registry* registry = [] {
-    auto* r = new Registry;
-    ModuleLoader loader(*r);
-    loader.load_providers({{"kernel", "wendland_c4"}});
-    return r;
-  }();
+  static Registry* registry = &adaptsph::testing::loaded_registry({{"kernel", "wendland_c4"}});
   static const Params none;
   static ModulePtr k2 = registry->create(*registry->find("kernel", "wendland_c4"), ModuleArgs{none, "Kernel", "Kernel", 2});
   static ModulePtr k3 = registry->create(*registry->find("kernel", "wendland_c4"), ModuleArgs{none, "Kernel", "Kernel", 3});

@@ -1,6 +1,9 @@
 #pragma once
 // Running a deck through the adaptsph executable, as a user does, and reading what it wrote.
-// Header-only, for the tests that check whole runs; ADAPTSPH_EXE names the executable.
+// Header-only, for the tests that check whole runs; ADAPTSPH_EXE names the executable. `args` are
+// passed as the shell reads them, so a caller quotes what needs quoting.
+#include "shell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -33,15 +36,12 @@ inline DeckRun run_deck(const std::string& deck, const std::string& tag, const s
   DeckRun r;
   r.out = fs::temp_directory_path() / ("adaptsph-test-" + std::to_string(::getpid()) + "-" + tag);
   fs::remove_all(r.out);
-  std::string cmd = std::string(ADAPTSPH_EXE) + " " + command + " " + deck + " Problem/output_directory=" +
-                    r.out.string() + " " + args + " 2>&1";
+  std::string cmd = shell_quote(ADAPTSPH_EXE) + " " + command + " " + shell_quote(deck) +
+                    " Problem/output_directory=" + shell_quote(r.out.string()) + " " + args + " 2>&1";
   auto t0 = std::chrono::steady_clock::now();
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.log.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  ShellResult sh = run_shell(cmd);
+  r.status = sh.status;
+  r.log = std::move(sh.output);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("[ run      ] %s %s: %.1f s\n", deck.c_str(), args.c_str(), r.seconds);
   return r;
