@@ -32,10 +32,6 @@ double merged_smoothing_length(const Kernel& kernel, double m, double S, double 
   return 0.0;
 }
 
-}  // namespace
-
-namespace {
-
 // The smoothing length a merged particle needs to keep its constituents' neighbour count: their
 // mass-weighted mean ratio of h to spacing, with the spacing taken as volume^(1/d) (m_i / rho_i,
 // or m_i where there is no density: only the ratio counts).
@@ -51,171 +47,214 @@ double smoothing_length_floor(const std::vector<std::size_t>& set, const double*
   return ratio / mass * std::pow(volume, 1.0 / dim);
 }
 
+// One call of merge_particles: first each set is checked and its merged particle computed
+// (accept), then the accepted ones are appended and their constituents removed (write).
+class Merger {
+ public:
+  Merger(Particles& p, const Kernel& kernel, const MergeOptions& options)
+      : p_(p),
+        kernel_(kernel),
+        options_(options),
+        dim_(p.dimension()),
+        x_(p.field("position").data.data()),
+        v_(p.field("velocity").data.data()),
+        m_(p.field("mass").data.data()),
+        h_(p.field("h").data.data()),
+        rho_(p.has_field("density") ? p.field("density").data.data() : nullptr) {}
+
+  struct Merged {
+    const std::vector<std::size_t>* set;
+    double m = 0.0, h = 0.0, rho = 0.0;
+    double x[3] = {0, 0, 0}, v[3] = {0, 0, 0};
+    double spread = 0.0;  ///< 1/2 sum_i m_i |v_i - v|^2, the kinetic energy eq. 31 takes out
+    const Particles::Retired* family = nullptr;
+    std::int64_t family_id = -1;
+  };
+
+  // Eqs. 30-31 for the set; false (and counted in the report) when eq. 32 or eq. 33 refuses it.
+  bool accept(const std::vector<std::size_t>& set, Merged& g) {
+    for (std::size_t i : set)
+      if (i >= p_.size() || p_.group[i] != p_.group[set.front()])
+        throw std::invalid_argument("merge_particles: a set holds particles of different groups (or an index out of "
+                                    "range); merges stay inside one group, and so inside one material");
+    g.set = &set;
+    double volume = 0.0;
+    for (std::size_t i : set) {
+      g.m += m_[i];
+      if (rho_) volume += m_[i] / rho_[i];
+      for (int c = 0; c < dim_; ++c) {
+        g.x[c] += m_[i] * x_[i * dim_ + c];
+        g.v[c] += m_[i] * v_[i * dim_ + c];
+      }
+    }
+    for (int c = 0; c < dim_; ++c) {
+      g.x[c] /= g.m;
+      g.v[c] /= g.m;
+    }
+    g.rho = rho_ ? g.m / volume : 0.0;
+    if (!choose_smoothing_length(g)) {
+      ++report.refused_smoothing_length;
+      return false;
+    }
+    if (!keeps_angular_momentum(g)) {
+      ++report.refused_angular_momentum;
+      return false;
+    }
+    double before = 0.0, after = 0.0;
+    for (std::size_t i : set)
+      for (int c = 0; c < dim_; ++c) before += 0.5 * m_[i] * v_[i * dim_ + c] * v_[i * dim_ + c];
+    for (int c = 0; c < dim_; ++c) after += 0.5 * g.m * g.v[c] * g.v[c];
+    report.kinetic_energy_change += after - before;
+    report.velocity_spread_energy += g.spread;
+    return true;
+  }
+
+  // Appends the merged particles and removes their constituents.
+  void write(const std::vector<Merged>& accepted) {
+    if (accepted.empty()) return;
+    const std::size_t first = p_.append(accepted.size());  // may move every array
+    std::vector<char> remove(p_.size(), 0);
+    // Fields with their own rule; every other one is the mass-weighted mean.
+    const std::set<std::string> own = {"position", "velocity", "mass", "h", "density", "refined_at_step", "imposed", "damage"};
+    std::vector<FieldArray*> averaged;
+    for (const std::string& name : p_.field_names())
+      if (!own.count(name)) averaged.push_back(&p_.field(name));
+    double* px = p_.field("position").data.data();
+    double* pv = p_.field("velocity").data.data();
+    double* pm = p_.field("mass").data.data();
+    double* ph = p_.field("h").data.data();
+    double* prho = rho_ ? p_.field("density").data.data() : nullptr;
+    double* energy = p_.has_field("internal_energy") ? p_.field("internal_energy").data.data() : nullptr;
+    for (std::size_t k = 0; k < accepted.size(); ++k) {
+      const Merged& g = accepted[k];
+      const std::size_t j = first + k;
+      std::copy_n(g.x, dim_, px + j * dim_);
+      std::copy_n(g.v, dim_, pv + j * dim_);
+      pm[j] = g.m;
+      ph[j] = g.h;
+      if (prho) prho[j] = g.rho;
+      for (FieldArray* f : averaged) {
+        double* out = f->at(j);
+        for (std::size_t i : *g.set)
+          for (int c = 0; c < f->components; ++c) out[c] += pm[i] * f->at(i)[c];
+        for (int c = 0; c < f->components; ++c) out[c] /= g.m;
+      }
+      // The kinetic energy of the velocity spread becomes heat: total energy is kept.
+      if (energy) energy[j] += g.spread / g.m;
+      write_identity(g, j);
+      for (std::size_t i : *g.set) remove[i] = 1;
+      report.merged += g.set->size();
+    }
+    report.merges = accepted.size();
+    p_.remove(remove);
+  }
+
+  MergeReport report;
+
+ private:
+  // A whole family of children (same origin and level, as many as were made) restores its
+  // parent's h; any other set takes eq. 32's, raised to the floor. False when eq. 32 has no root.
+  bool choose_smoothing_length(Merged& g) {
+    const std::vector<std::size_t>& set = *g.set;
+    const std::int64_t origin = p_.origin[set.front()];
+    auto it = p_.retired.find(origin);
+    if (it != p_.retired.end() && static_cast<std::size_t>(it->second.children) == set.size() &&
+        std::all_of(set.begin(), set.end(),
+                    [&](std::size_t i) { return p_.origin[i] == origin && p_.level[i] == p_.level[set.front()]; })) {
+      g.family = &it->second;
+      g.family_id = origin;
+      g.h = it->second.h;
+      return true;
+    }
+    double S = 0.0, mh = 0.0;
+    for (std::size_t i : set) {
+      double r2 = 0.0;
+      for (int c = 0; c < dim_; ++c) r2 += (g.x[c] - x_[i * dim_ + c]) * (g.x[c] - x_[i * dim_ + c]);
+      S += m_[i] * kernel_.value(std::sqrt(r2), h_[i]);
+      mh += m_[i] * h_[i];
+    }
+    // Start from the mean h scaled to the merged volume, m / m_mean = set size.
+    const double h0 = mh / g.m * std::pow(static_cast<double>(set.size()), 1.0 / dim_);
+    g.h = merged_smoothing_length(kernel_, g.m, S, h0, options_.newton_tolerance, options_.newton_iterations);
+    if (g.h == 0.0) return false;
+    // Eq. 32 matches the density at the new centre; with a peaked kernel that takes a smaller h
+    // relative to the new spacing than the constituents had, and too few neighbours.
+    const double floor = smoothing_length_floor(set, m_, h_, rho_, dim_);
+    if (g.h < floor) {
+      g.h = floor;
+      ++report.smoothing_length_raised;
+    }
+    return true;
+  }
+
+  // Eq. 33: sum_i m_i (x_i - x) x (v_i - v), the angular momentum the merge loses; the same in
+  // every frame, and so is the scale it is measured against, m h times a deck speed.
+  bool keeps_angular_momentum(Merged& g) {
+    double dL[3] = {0.0, 0.0, 0.0};
+    for (std::size_t i : *g.set) {
+      double r[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+      for (int c = 0; c < dim_; ++c) {
+        r[c] = x_[i * dim_ + c] - g.x[c];
+        u[c] = v_[i * dim_ + c] - g.v[c];
+        g.spread += 0.5 * m_[i] * u[c] * u[c];
+      }
+      dL[0] += m_[i] * (r[1] * u[2] - r[2] * u[1]);
+      dL[1] += m_[i] * (r[2] * u[0] - r[0] * u[2]);
+      dL[2] += m_[i] * (r[0] * u[1] - r[1] * u[0]);
+    }
+    const double spin_speed = std::sqrt(dL[0] * dL[0] + dL[1] * dL[1] + dL[2] * dL[2]) / (g.m * g.h);
+    if (spin_speed > options_.angular_momentum_tolerance) return false;
+    report.max_angular_momentum_error = std::max(report.max_angular_momentum_error, spin_speed);
+    return true;
+  }
+
+  // Level, group, id and family of merged particle j; refinement time and damage from its set.
+  void write_identity(const Merged& g, std::size_t j) {
+    double* refined_at = p_.has_field("refined_at_step") ? p_.field("refined_at_step").data.data() : nullptr;
+    double* damage = p_.has_field("damage") ? p_.field("damage").data.data() : nullptr;
+    std::int32_t level = p_.level[g.set->front()];
+    double latest = -1.0;
+    for (std::size_t i : *g.set) {
+      level = std::min(level, p_.level[i]);
+      if (refined_at) latest = std::max(latest, refined_at[i]);
+      // Damage never heals: the merged particle is as damaged as its most damaged constituent.
+      if (damage) damage[j] = std::max(damage[j], damage[i]);
+    }
+    if (refined_at) refined_at[j] = latest;
+    p_.group[j] = p_.group[g.set->front()];
+    p_.level[j] = level - 1;
+    if (g.family) {
+      p_.id[j] = g.family_id;
+      p_.origin[j] = g.family->origin;
+      p_.retired.erase(g.family_id);
+      ++report.families_restored;
+    } else {
+      // A child merged outside its family: that family can never be restored.
+      for (std::size_t i : *g.set) p_.retired.erase(p_.origin[i]);
+    }
+  }
+
+  Particles& p_;
+  const Kernel& kernel_;
+  const MergeOptions& options_;
+  const int dim_;
+  const double *x_, *v_, *m_, *h_, *rho_;
+};
+
 }  // namespace
 
 MergeReport merge_particles(Particles& p, const std::vector<std::vector<std::size_t>>& sets, const Kernel& kernel,
                             const MergeOptions& options) {
-  MergeReport report;
-  if (sets.empty()) return report;
-  const int dim = p.dimension();
-  const double* x = p.field("position").data.data();
-  const double* v = p.field("velocity").data.data();
-  const double* m = p.field("mass").data.data();
-  const double* h = p.field("h").data.data();
-  const double* rho = p.has_field("density") ? p.field("density").data.data() : nullptr;
-
-  struct Merged {
-    const std::vector<std::size_t>* set;
-    double m, h, rho;
-    double x[3], v[3];
-    double spread;  ///< 1/2 sum_i m_i |v_i - v|^2, the kinetic energy eq. 31 takes out
-    const Particles::Retired* family = nullptr;
-    std::int64_t family_id = -1;
-  };
-  std::vector<Merged> accepted;
+  if (sets.empty()) return {};
+  Merger merger(p, kernel, options);
+  std::vector<Merger::Merged> accepted;
   accepted.reserve(sets.size());
   for (const auto& set : sets) {
-    for (std::size_t i : set)
-      if (i >= p.size() || p.group[i] != p.group[set.front()])
-        throw std::invalid_argument("merge_particles: a set holds particles of different groups (or an index out of "
-                                    "range); merges stay inside one group, and so inside one material");
-    Merged g{&set, 0.0, 0.0, 0.0, {0, 0, 0}, {0, 0, 0}, 0.0};
-    double volume = 0.0;
-    for (std::size_t i : set) {
-      g.m += m[i];
-      if (rho) volume += m[i] / rho[i];
-      for (int c = 0; c < dim; ++c) {
-        g.x[c] += m[i] * x[i * dim + c];
-        g.v[c] += m[i] * v[i * dim + c];
-      }
-    }
-    for (int c = 0; c < dim; ++c) {
-      g.x[c] /= g.m;
-      g.v[c] /= g.m;
-    }
-    g.rho = rho ? g.m / volume : 0.0;
-
-    // A whole family of children (same origin and level, as many as were made) restores its parent.
-    const std::int64_t origin = p.origin[set.front()];
-    auto it = p.retired.find(origin);
-    if (it != p.retired.end() && static_cast<std::size_t>(it->second.children) == set.size() &&
-        std::all_of(set.begin(), set.end(),
-                    [&](std::size_t i) { return p.origin[i] == origin && p.level[i] == p.level[set.front()]; })) {
-      g.family = &it->second;
-      g.family_id = origin;
-      g.h = it->second.h;
-    } else {
-      double S = 0.0, mh = 0.0;
-      for (std::size_t i : set) {
-        double r2 = 0.0;
-        for (int c = 0; c < dim; ++c) r2 += (g.x[c] - x[i * dim + c]) * (g.x[c] - x[i * dim + c]);
-        S += m[i] * kernel.value(std::sqrt(r2), h[i]);
-        mh += m[i] * h[i];
-      }
-      // Start from the mean h scaled to the merged volume, m / m_mean = set size.
-      const double h0 = mh / g.m * std::pow(static_cast<double>(set.size()), 1.0 / dim);
-      g.h = merged_smoothing_length(kernel, g.m, S, h0, options.newton_tolerance, options.newton_iterations);
-      if (g.h == 0.0) {
-        ++report.refused_smoothing_length;
-        continue;
-      }
-      // Eq. 32 matches the density at the new centre; with a peaked kernel that takes a smaller h
-      // relative to the new spacing than the constituents had, and too few neighbours.
-      const double floor = smoothing_length_floor(set, m, h, rho, dim);
-      if (g.h < floor) {
-        g.h = floor;
-        ++report.smoothing_length_raised;
-      }
-    }
-
-    // Eq. 33: sum_i m_i (x_i - x) x (v_i - v), the angular momentum the merge loses; the same in
-    // every frame, and so is the scale it is measured against, m h times a deck speed.
-    double dL[3] = {0.0, 0.0, 0.0};
-    for (std::size_t i : set) {
-      double r[3] = {0, 0, 0}, u[3] = {0, 0, 0};
-      for (int c = 0; c < dim; ++c) {
-        r[c] = x[i * dim + c] - g.x[c];
-        u[c] = v[i * dim + c] - g.v[c];
-        g.spread += 0.5 * m[i] * u[c] * u[c];
-      }
-      dL[0] += m[i] * (r[1] * u[2] - r[2] * u[1]);
-      dL[1] += m[i] * (r[2] * u[0] - r[0] * u[2]);
-      dL[2] += m[i] * (r[0] * u[1] - r[1] * u[0]);
-    }
-    const double spin_speed = std::sqrt(dL[0] * dL[0] + dL[1] * dL[1] + dL[2] * dL[2]) / (g.m * g.h);
-    if (spin_speed > options.angular_momentum_tolerance) {
-      ++report.refused_angular_momentum;
-      continue;
-    }
-    report.max_angular_momentum_error = std::max(report.max_angular_momentum_error, spin_speed);
-    double before = 0.0, after = 0.0;
-    for (std::size_t i : set)
-      for (int c = 0; c < dim; ++c) before += 0.5 * m[i] * v[i * dim + c] * v[i * dim + c];
-    for (int c = 0; c < dim; ++c) after += 0.5 * g.m * g.v[c] * g.v[c];
-    report.kinetic_energy_change += after - before;
-    report.velocity_spread_energy += g.spread;
-    accepted.push_back(g);
+    Merger::Merged g;
+    if (merger.accept(set, g)) accepted.push_back(g);
   }
-  if (accepted.empty()) return report;
-
-  const std::size_t first = p.append(accepted.size());
-  // Append may have moved the arrays.
-  std::vector<char> remove(p.size(), 0);
-  // Fields with their own rule; every other one is the mass-weighted mean.
-  const std::set<std::string> own = {"position", "velocity", "mass", "h", "density", "refined_at_step", "imposed", "damage"};
-  std::vector<FieldArray*> averaged;
-  for (const std::string& name : p.field_names())
-    if (!own.count(name)) averaged.push_back(&p.field(name));
-  double* px = p.field("position").data.data();
-  double* pv = p.field("velocity").data.data();
-  double* pm = p.field("mass").data.data();
-  double* ph = p.field("h").data.data();
-  double* prho = rho ? p.field("density").data.data() : nullptr;
-  double* refined_at = p.has_field("refined_at_step") ? p.field("refined_at_step").data.data() : nullptr;
-  double* damage = p.has_field("damage") ? p.field("damage").data.data() : nullptr;
-  double* energy = p.has_field("internal_energy") ? p.field("internal_energy").data.data() : nullptr;
-  for (std::size_t k = 0; k < accepted.size(); ++k) {
-    const Merged& g = accepted[k];
-    const std::size_t j = first + k;
-    std::copy_n(g.x, dim, px + j * dim);
-    std::copy_n(g.v, dim, pv + j * dim);
-    pm[j] = g.m;
-    ph[j] = g.h;
-    if (prho) prho[j] = g.rho;
-    for (FieldArray* f : averaged) {
-      double* out = f->at(j);
-      for (std::size_t i : *g.set)
-        for (int c = 0; c < f->components; ++c) out[c] += pm[i] * f->at(i)[c];
-      for (int c = 0; c < f->components; ++c) out[c] /= g.m;
-    }
-    // The kinetic energy of the velocity spread becomes heat: total energy is kept.
-    if (energy) energy[j] += g.spread / g.m;
-    std::int32_t level = p.level[g.set->front()];
-    double latest = -1.0;
-    for (std::size_t i : *g.set) {
-      level = std::min(level, p.level[i]);
-      if (refined_at) latest = std::max(latest, refined_at[i]);
-      // Damage never heals: the merged particle is as damaged as its most damaged constituent.
-      if (damage) damage[j] = std::max(damage[j], damage[i]);
-      remove[i] = 1;
-    }
-    if (refined_at) refined_at[j] = latest;
-    p.group[j] = p.group[g.set->front()];
-    p.level[j] = level - 1;
-    if (g.family) {
-      p.id[j] = g.family_id;
-      p.origin[j] = g.family->origin;
-      p.retired.erase(g.family_id);
-      ++report.families_restored;
-    } else {
-      // A child merged outside its family: that family can never be restored.
-      for (std::size_t i : *g.set) p.retired.erase(p.origin[i]);
-    }
-    report.merged += g.set->size();
-  }
-  report.merges = accepted.size();
-  p.remove(remove);
-  return report;
+  merger.write(accepted);
+  return merger.report;
 }
 
 const Schema& coarsening_schema() {

@@ -35,6 +35,30 @@ void check_finite(const Simulation& sim) {
   }
 }
 
+// The smallest step any module allows now. Throws when none sets a limit, or when the step has
+// collapsed to a millionth of the first (`first_dt`, 0 before the first step): the state is
+// blowing up.
+double stable_time_step(const Plan& plan, const Simulation& sim, double first_dt) {
+  double dt = std::numeric_limits<double>::infinity();
+  std::string limiter;
+  auto consider = [&](const Module& m, const std::string& label) {
+    double d = m.stable_time_step(sim);
+    if (d < dt) {
+      dt = d;
+      limiter = label;
+    }
+  };
+  for (const auto& m : plan.modules) consider(*m.module, m.label());
+  for (const auto& m : plan.framework_modules) consider(*m, "the SPH scheme (CFL)");
+  if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
+  const double first = first_dt > 0.0 ? first_dt : dt;  // a first step of 0 or NaN fails too
+  if (!(dt > 1e-6 * first))
+    throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": the time step collapsed to " +
+                   seconds(dt) + " (first step " + seconds(first) + "), limited by " + limiter +
+                   "; the run is unstable (see the last output for where)");
+  return dt;
+}
+
 }  // namespace
 
 RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
@@ -84,25 +108,8 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     const double end = plan.settings.end_time;
     double first_dt = 0.0;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
-      double dt = std::numeric_limits<double>::infinity();
-      std::string limiter;
-      auto consider = [&](const Module& m, const std::string& label) {
-        double d = m.stable_time_step(sim);
-        if (d < dt) {
-          dt = d;
-          limiter = label;
-        }
-      };
-      for (auto& m : plan.modules) consider(*m.module, m.label());
-      for (std::size_t k = 0; k < plan.framework_modules.size(); ++k) consider(*plan.framework_modules[k], "the SPH scheme (CFL)");
-      if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
+      const double dt = stable_time_step(plan, sim, first_dt);
       if (first_dt == 0.0) first_dt = dt;
-      // A step a million times smaller than the first means the state is blowing up.
-      if (!(dt > 1e-6 * first_dt))
-        throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) +
-                       ": the time step collapsed to " + seconds(dt) + " (first step " + seconds(first_dt) +
-                       "), limited by " + limiter +
-                       "; the run is unstable (see the last output for where)");
       sim.dt = std::min(dt, end - sim.time);
       run_part(StepPart::kick_drift);
       run_part(StepPart::forces);
