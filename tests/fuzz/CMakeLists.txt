@@ -105,7 +105,7 @@ add_test(NAME deck_fuzzer
     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/
     -print_final_stats=1
     ${FUZZ_CORPUS} ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
-set_tests_properties(deck_fuzzer PROPERTIES LABELS fuzz TIMEOUT 300 ENVIRONMENT "${FUZZ_ENV}")
+set_tests_properties(deck_fuzzer PROPERTIES LABELS fuzz TIMEOUT 300 COST 60 ENVIRONMENT "${FUZZ_ENV}")
 
 if(FUZZ_REGRESSIONS)
   # Files given one by one are replayed whole (no -max_len truncation) and never mutated.

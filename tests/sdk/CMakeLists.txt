@@ -13,5 +13,6 @@ add_test(NAME sdk_out_of_tree_plugin
 set_tests_properties(sdk_out_of_tree_plugin PROPERTIES
   LABELS sdk
   TIMEOUT 600
+  COST 70
   # The test's own module-index cache and search path (the script sets them again).
   ENVIRONMENT "${ADAPTSPH_TEST_ENV}")

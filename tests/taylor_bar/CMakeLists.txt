@@ -8,5 +8,5 @@ target_compile_definitions(taylor_bar_tests PRIVATE
 add_dependencies(taylor_bar_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators
   adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_contact)
 gtest_discover_tests(taylor_bar_tests
-  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 130
   DISCOVERY_TIMEOUT 60)

@@ -9,4 +9,5 @@ target_compile_definitions(tensile_conservation_tests PRIVATE
 add_dependencies(tensile_conservation_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators
   adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_adaptivity)
 gtest_discover_tests(tensile_conservation_tests
-  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" LABELS physics TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 60
+  DISCOVERY_TIMEOUT 60)
