@@ -314,3 +314,28 @@ TEST(DeckSchema, FrameworkSchemasNameTheirBlock) {
 }
 
 }  // namespace
+
+namespace {
+
+// A module's own input errors: at the parameter's place when the deck set it, at the block when
+// the value is a default, and in the same form after construction (BlockErrors keeps no values).
+TEST(ParamError, PointsAtTheParameterTheDeckSetOrAtTheBlock) {
+  Result r = check("a = 1\n[M]\n  density = 7800 kg/m^3\n  layers = 4\n[]\n");
+  ASSERT_FALSE(r.diag.has_errors()) << r.diag.format();
+  auto format = [](const InputError& e) {
+    const Diagnostic& d = e.diagnostics().all().at(0);
+    return d.location.str() + " " + d.message;
+  };
+  EXPECT_EQ(format(r.params.param_error("layers", "four layers cannot be stacked here")),
+            "s.deck:4:12 [M] 'layers': four layers cannot be stacked here");
+  EXPECT_EQ(format(r.params.param_error("poisson_ratio", "is not for this model")),
+            "s.deck:2:2 [M] 'poisson_ratio': is not for this model");
+  EXPECT_EQ(format(r.params.block_error("selects no particles")), "s.deck:2:2 [M] selects no particles");
+  const BlockErrors kept(r.params);
+  r.params = Params{};  // the module keeps only its BlockErrors
+  const InputError later = kept.param_error("layers", "too many", {"use at most 3"});
+  EXPECT_EQ(format(later), "s.deck:4:12 [M] 'layers': too many");
+  EXPECT_EQ(later.diagnostics().all().at(0).notes, std::vector<std::string>{"use at most 3"});
+}
+
+}  // namespace

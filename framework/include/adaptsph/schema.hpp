@@ -1,6 +1,7 @@
 #pragma once
 // Parameter schemas: every module declares its parameters as plain data. The same schema
 // validates decks, prints `adaptsph describe`, and generates docs/modules.md.
+#include <adaptsph/diagnostics.hpp>
 #include <adaptsph/units.hpp>
 #include <adaptsph/values.hpp>
 
@@ -104,10 +105,37 @@ class ADAPTSPH_API Params {
 
   std::string block_path;  ///< "Outputs/vtk"
   std::string module;      ///< "output/vtk"
+  SourceLocation location;  ///< the block's header in the deck
+
+  /// An input error about parameter `name`: "[block] 'name': message", at the place in the deck
+  /// that set it, or at the block when the value is a default. Modules throw it from their
+  /// constructors; BlockErrors makes the same after construction.
+  InputError param_error(const std::string& name, const std::string& message, std::vector<std::string> notes = {}) const;
+  /// An input error about the block as a whole: "[block] message", at the block's header.
+  InputError block_error(const std::string& message, std::vector<std::string> notes = {}) const;
 
  private:
   template <class T> const T& get(const std::string& name) const;
   std::map<std::string, Value> values_;
+  std::map<std::string, SourceLocation> where_;
+  friend class BlockErrors;
+};
+
+/// What a module keeps of its block to report input errors after construction (in setup, when
+/// the particles or the bodies it names turn out wrong): the same errors as Params makes, without
+/// the values.
+class ADAPTSPH_API BlockErrors {
+ public:
+  BlockErrors() = default;
+  explicit BlockErrors(const Params& params)
+      : block_path_(params.block_path), location_(params.location), where_(params.where_) {}
+  InputError param_error(const std::string& name, const std::string& message, std::vector<std::string> notes = {}) const;
+  InputError block_error(const std::string& message, std::vector<std::string> notes = {}) const;
+  const std::string& block_path() const { return block_path_; }
+
+ private:
+  std::string block_path_;
+  SourceLocation location_;
   std::map<std::string, SourceLocation> where_;
 };
 

@@ -119,6 +119,23 @@ const SourceLocation& Params::where(const std::string& n) const {
   auto it = where_.find(n);
   return it == where_.end() ? none : it->second;
 }
+InputError Params::param_error(const std::string& name, const std::string& message, std::vector<std::string> notes) const {
+  return BlockErrors(*this).param_error(name, message, std::move(notes));
+}
+InputError Params::block_error(const std::string& message, std::vector<std::string> notes) const {
+  return BlockErrors(*this).block_error(message, std::move(notes));
+}
+
+InputError BlockErrors::param_error(const std::string& name, const std::string& message,
+                                    std::vector<std::string> notes) const {
+  auto it = where_.find(name);
+  const SourceLocation& at = it != where_.end() && it->second.known() ? it->second : location_;
+  return InputError(at, "[" + block_path_ + "] '" + name + "': " + message, std::move(notes));
+}
+InputError BlockErrors::block_error(const std::string& message, std::vector<std::string> notes) const {
+  return InputError(location_, "[" + block_path_ + "] " + message, std::move(notes));
+}
+
 void Params::set(const std::string& n, Value v, SourceLocation w) {
   values_.insert_or_assign(n, std::move(v));
   where_[n] = std::move(w);
@@ -278,6 +295,7 @@ Params validate(const DeckBlock& block, const Schema& schema, const ValidationCo
   Params params;
   params.block_path = block.path;
   params.module = schema.full_name();
+  params.location = block.location;
   std::vector<std::string> misspelt;
 
   for (const auto& e : block.entries) {
