@@ -43,6 +43,7 @@ target_include_directories(framework_input PRIVATE ${MUPARSER_INCLUDE_DIR})
 # the Simulation, and the Module interface itself.
 adaptsph_framework_layer(model USES input
   HEADERS particles.hpp groups.hpp neighbours.hpp kernel.hpp bodies.hpp simulation.hpp module.hpp parallel.hpp
+          dimension.hpp
   SOURCES body_registry.cpp groups.cpp kernel.cpp module.cpp neighbours.cpp particles.cpp simulation.cpp)
 
 # Hosting modules: the registry of factories, the library loader, the stage scheduler.

@@ -4,6 +4,7 @@
 #include "deviatoric.hpp"
 #include "solid.hpp"
 
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -129,10 +130,7 @@ class JohnsonCook : public Module {
   }
 
   void run(Stage, Simulation& sim) override {
-    if (sim.dimension() == 2)
-      update<2>(sim);
-    else
-      update<3>(sim);
+    with_dimension(sim.dimension(), [&]<int D>() { update<D>(sim); });
   }
 
  private:

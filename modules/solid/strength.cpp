@@ -3,6 +3,7 @@
 #include "deviatoric.hpp"
 #include "solid.hpp"
 
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -32,10 +33,7 @@ class Strength : public Module {
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
 
   void run(Stage, Simulation& sim) override {
-    if (sim.dimension() == 2)
-      update<2>(sim);
-    else
-      update<3>(sim);
+    with_dimension(sim.dimension(), [&]<int D>() { update<D>(sim); });
   }
 
  private:

@@ -1,5 +1,6 @@
 #include "coarsening_driver.hpp"
 
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/groups.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -168,9 +169,7 @@ class Merger {
     }
     double S = 0.0, mh = 0.0;
     for (std::size_t i : set) {
-      double r2 = 0.0;
-      for (int c = 0; c < dim_; ++c) r2 += (g.x[c] - x_[i * dim_ + c]) * (g.x[c] - x_[i * dim_ + c]);
-      S += m_[i] * kernel_.value(std::sqrt(r2), h_[i]);
+      S += m_[i] * kernel_.value(std::sqrt(squared_distance(g.x, x_ + i * dim_, dim_)), h_[i]);
       mh += m_[i] * h_[i];
     }
     // Start from the mean h scaled to the merged volume, m / m_mean = set size.

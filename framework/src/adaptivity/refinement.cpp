@@ -1,5 +1,6 @@
 #include "refinement_driver.hpp"
 
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/groups.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
@@ -44,9 +45,7 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
       // Only the parent's own group, so its material: at an interface densities must not blend.
       auto add = [&](std::size_t j) {
         if (p.group[j] != p.group[a]) return;
-        double r2 = 0.0;
-        for (int d = 0; d < dim; ++d) r2 += (xc[d] - x[j * dim + d]) * (xc[d] - x[j * dim + d]);
-        double w = kernel.value(std::sqrt(r2), h[j]);
+        double w = kernel.value(std::sqrt(squared_distance(xc, x + j * dim, dim)), h[j]);
         if (w == 0.0) return;
         double vol = rho ? m[j] / rho[j] : 1.0;
         mass_sum += m[j] * w;

@@ -1,3 +1,4 @@
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/neighbours.hpp>
 #include <adaptsph/parallel.hpp>
 
@@ -418,10 +419,7 @@ void NeighbourList::build(const Particles& particles) {
   } else {
     cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_, h_min, h_max);
     const Reach g{support, skin_length_, cell_size_};
-    if (d == 2)
-      build_list<2>(x.data(), h.data(), n, g, offsets_, indices_);
-    else
-      build_list<3>(x.data(), h.data(), n, g, offsets_, indices_);
+    with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, offsets_, indices_); });
   }
 
   built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));
@@ -446,11 +444,7 @@ bool NeighbourList::update(const Particles& particles) {
   // Any particle past half the skin (or not a number: then build() reports it).
 #pragma omp parallel for if (n >= kMinParallelLoop) reduction(| : exceeded)
   for (std::int64_t i = 0; i < ni; ++i) {
-    double r2 = 0.0;
-    for (int a = 0; a < d; ++a) {
-      double dx = x[i * d + a] - built_position_[i * d + a];
-      r2 += dx * dx;
-    }
+    const double r2 = squared_distance(x + i * d, built_position_.data() + i * d, d);
     double grow = h[i] - built_h_[i];  // a shrinking h never invalidates the list; NaN stays NaN
     if (grow < 0.0) grow = 0.0;
     double drift = std::sqrt(r2) + support * grow;

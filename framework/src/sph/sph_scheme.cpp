@@ -1,5 +1,6 @@
 #include "sph_scheme.hpp"
 
+#include <adaptsph/dimension.hpp>
 #include <adaptsph/groups.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
@@ -86,8 +87,7 @@ class NeighbourSearch : public Module {
     std::vector<std::size_t> counts(p.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::uint32_t j : sim.neighbours.of(i)) {
-        double r2 = 0.0;
-        for (int a = 0; a < D; ++a) r2 += (x[i * D + a] - x[j * D + a]) * (x[i * D + a] - x[j * D + a]);
+        const double r2 = squared_distance(x + i * D, x + j * D, D);
         if (r2 < std::pow(support * 0.5 * (h[i] + h[j]), 2)) ++counts[i];
       }
     if (counts.empty()) return;
@@ -151,10 +151,7 @@ class Continuity : public Module {
   }
 
   void run(Stage, Simulation& sim) override {
-    if (sim.dimension() == 2)
-      compute<2>(sim);
-    else
-      compute<3>(sim);
+    with_dimension(sim.dimension(), [&]<int D>() { compute<D>(sim); });
   }
 
  private:
@@ -247,10 +244,7 @@ class Momentum : public Module {
   }
 
   void run(Stage, Simulation& sim) override {
-    if (sim.dimension() == 2)
-      compute<2>(sim);
-    else
-      compute<3>(sim);
+    with_dimension(sim.dimension(), [&]<int D>() { compute<D>(sim); });
   }
 
   // CFL on a signal speed, a diffusive limit and an acceleration criterion, from the state of the last
