@@ -125,6 +125,63 @@ TEST(Cli, UnknownCommandAndMissingDeck) {
   EXPECT_NE(m.output.find("cannot open deck file '/nonexistent/deck.deck'"), std::string::npos) << m.output;
 }
 
+// Each command has its own options: a misspelt one is answered with the nearest option of that
+// command, and one that belongs to another command says which.
+TEST(Cli, UnknownOptionNamesTheNearestOptionOfThatCommand) {
+  Result r = sh("pattern --kernel gaussian --pattern hexagonal --center --eps 0.6667 --alpha 0.95");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("unknown option '--center' for 'pattern'; did you mean '--centre'?"), std::string::npos)
+      << r.output;
+  Result path = sh("check " + kQuickstart + " --modul-path /tmp");
+  EXPECT_EQ(path.status, 1) << path.output;
+  EXPECT_NE(path.output.find("unknown option '--modul-path' for 'check'; did you mean '--module-path'?"),
+            std::string::npos)
+      << path.output;
+  Result other = sh("list --kernel gaussian");
+  EXPECT_EQ(other.status, 1) << other.output;
+  EXPECT_NE(other.output.find("unknown option '--kernel' for 'list'"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("'--kernel' is an option of 'pattern' and 'pattern-map'"), std::string::npos)
+      << other.output;
+  // No prefix guessing: --eps is not taken for pattern-map's --eps-range.
+  Result prefix = sh("pattern-map --kernel gaussian --pattern cubical --eps 0.5 -o /dev/null");
+  EXPECT_EQ(prefix.status, 1) << prefix.output;
+  EXPECT_NE(prefix.output.find("unknown option '--eps' for 'pattern-map'"), std::string::npos) << prefix.output;
+  EXPECT_NE(prefix.output.find("'--eps' is an option of 'pattern'"), std::string::npos) << prefix.output;
+  Result nothing_near = sh("list --frobnicate");
+  EXPECT_EQ(nothing_near.status, 1) << nothing_near.output;
+  EXPECT_EQ(nothing_near.output.find("did you mean"), std::string::npos) << nothing_near.output;
+  EXPECT_NE(nothing_near.output.find("options of 'list': --help, --version, --module-path"), std::string::npos)
+      << nothing_near.output;
+}
+
+TEST(Cli, UnknownCommandNamesTheNearestCommand) {
+  Result r = sh("pattern-mpa --kernel gaussian");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'pattern-mpa'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'pattern-map'?"), std::string::npos) << r.output;
+  Result far = sh("simulate deck");
+  EXPECT_EQ(far.status, 1) << far.output;
+  EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
+  Result early = sh("--kernel gaussian pattern");
+  EXPECT_EQ(early.status, 1) << early.output;
+  EXPECT_NE(early.output.find("the option '--kernel' comes before the command"), std::string::npos) << early.output;
+}
+
+TEST(Cli, EachCommandHasItsOwnHelp) {
+  for (const char* args : {"help pattern", "pattern --help"}) {
+    Result r = sh(args);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("options of 'pattern'"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("--alpha arg"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("--eps-range"), std::string::npos) << "pattern-map's option\n" << r.output;
+  }
+  Result all = sh("help");
+  EXPECT_EQ(all.status, 0) << all.output;
+  for (const char* command : {"  run DECK", "  check DECK", "  list [CATEGORY]", "  describe NAME", "  docs [-o FILE]",
+                              "  pattern --kernel K", "  pattern-map --kernel K", "  help [COMMAND]"})
+    EXPECT_NE(all.output.find(command), std::string::npos) << command << "\n" << all.output;
+}
+
 TEST(Cli, DocsMatchTheCommittedReference) {
   fs::path out = temp_dir("docs") / "modules.md";
   Result r = sh("docs -o " + out.string());
