@@ -511,6 +511,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   auto finish_all = [&] {
     for (auto& m : plan.modules) m.module->finish(sim);
     for (auto& m : plan.scheme) m->finish(sim);
+    log.flush();  // what the modules said at the end is out, also when the run stops
   };
   if (plan.kernel) {
     sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
@@ -522,8 +523,9 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     for (auto& m : plan.scheme) m->setup(sim);
     prepare_reset();
     if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
+    // Flushed, with what setup logged: the log of a run killed later shows that it started.
     log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
-        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s\n";
+        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
     evaluate_forces();
     run_stage(Stage::diagnostics);
     run_stage(Stage::output);
@@ -574,7 +576,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time\n";
   plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
-  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << '\n';
+  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << std::endl;
   return r;
 }
 

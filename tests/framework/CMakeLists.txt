@@ -14,7 +14,8 @@ foreach(p ${test_plugins})
 endforeach()
 add_dependencies(framework_tests adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output)
 
-# The command line as a user runs it: list, describe, check, run, docs.
-adaptsph_test(cli_tests SOURCES test_cli.cpp)
+# The command line as a user runs it: list, describe, check, run, docs, pattern options.
+# The progress display is tested as a unit, with a clock the test sets (test_progress.cpp).
+adaptsph_test(cli_tests SOURCES test_cli.cpp test_progress.cpp LIBRARIES adaptsph_cli)
 target_compile_definitions(cli_tests PRIVATE ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
 add_dependencies(cli_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output)

@@ -19,8 +19,9 @@ struct Result {
   std::string output;
 };
 
-Result sh(const std::string& args) {
-  std::string cmd = std::string(ADAPTSPH_EXE) + " " + args + " 2>&1";
+// A shell command line, with its exit status and what it wrote to stdout and stderr.
+Result sh_raw(const std::string& command) {
+  std::string cmd = command + " 2>&1";
   Result r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -30,6 +31,8 @@ Result sh(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+Result sh(const std::string& args) { return sh_raw(std::string(ADAPTSPH_EXE) + " " + args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -94,6 +97,35 @@ TEST(Cli, OverridesChangeTheRunWithoutEditingTheDeck) {
   EXPECT_TRUE(fs::exists(out / "timing.csv"));
   EXPECT_NE(r.output.find("Wall time per stage and module"), std::string::npos);
   EXPECT_NE(r.output.find("condition/gravity [Conditions/gravity]"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+// Into a pipe, `run` writes plain progress lines: the first before the first step, the last at the
+// end time (test_progress.cpp has the throttling).
+TEST(Cli, RunIntoAPipeShowsProgressLines) {
+  fs::path out = temp_dir("progress");
+  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+                " Problem/end_time=0.1s Outputs/particles/interval=50ms");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nstep 0, t = 0 s (0.0 %), 500 particles\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nstep 100, t = 0.1 s (100.0 %), dt = 0.001 s, 500 particles\n"), std::string::npos)
+      << r.output;
+  EXPECT_LT(r.output.find("step 0,"), r.output.find("Finished: 100 steps")) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << "no terminal redraws in a pipe";
+  EXPECT_EQ(r.output.find("children"), std::string::npos) << "the deck does not adapt";
+  fs::remove_all(out);
+}
+
+// A run killed half-way has written its log so far: the output is flushed as it goes (into a
+// pipe, stdout is otherwise buffered until the process exits, and a killed process never does).
+TEST(Cli, AKilledRunHasWrittenItsLogSoFar) {
+  fs::path out = temp_dir("killed");
+  // About 1e8 steps: it runs until killed, 3 s in.
+  Result r = sh_raw("timeout -s KILL 3 " + std::string(ADAPTSPH_EXE) + " run " + kQuickstart +
+                    " Problem/output_directory=" + out.string() + " Problem/end_time=1e5s Outputs/particles/interval=1e5s");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("Running 'quickstart': 500 particles, 2D"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("step 0, t = 0 s (0.0 %), 500 particles"), std::string::npos) << r.output;
   fs::remove_all(out);
 }
 
