@@ -3,7 +3,7 @@
 add_library(adaptsph_cli STATIC
   cli/commands.cpp cli/options.cpp cli/plan.cpp cli/pattern_query.cpp
   cli/run.cpp cli/check.cpp cli/list.cpp cli/describe.cpp cli/docs.cpp cli/pattern.cpp cli/pattern_map.cpp
-  cli/help.cpp cli/version.cpp cli/progress.cpp)
+  cli/help.cpp cli/version.cpp cli/progress.cpp cli/estimate.cpp)
 target_include_directories(adaptsph_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(adaptsph_cli PUBLIC framework Boost::program_options PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(adaptsph_cli PRIVATE ADAPTSPH_VERSION="${PROJECT_VERSION}"

@@ -321,6 +321,105 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   fs::remove_all(dir);
 }
 
+// A small steel block (50 particles) with the SPH scheme: Poisson's ratio nu sets the sound speed
+// and so the CFL step, end time 10 ms.
+std::string steel_block(double nu, const std::string& integrator = "  type = leapfrog\n") {
+  return "nu = " + std::to_string(nu) + R"(
+[Problem]
+  dimension = 2
+  end_time = 10 ms
+[]
+[Kernel]
+  type = wendland_c4
+[]
+[Geometry]
+  [block]
+    type = box
+    origin = '0 0'
+    size = '10 mm 5 mm'
+    spacing = 1 mm
+    density = 7800 kg/m^3
+  []
+[]
+[Materials]
+  [steel]
+    density = 7800 kg/m^3
+    youngs_modulus = 200 GPa
+    poisson_ratio = ${nu}
+    [EOS]
+      type = mie_gruneisen
+    []
+    [Strength]
+      type = elastic
+    []
+  []
+[]
+[Integrator]
+)" + integrator + "[]\n";
+}
+
+// `check` sets the deck up, evaluates the forces once and estimates the run from its first time
+// step: nu = 0.3 gives about 1.3e5 steps, nu = 0.4999 a sound speed 35 times higher and a warning,
+// before anyone waits for the run. The numbers are checked against the longitudinal sound speed
+// c = sqrt((K + 4 G / 3) / rho) with K = E / (3 (1 - 2 nu)), G = E / (2 (1 + nu)).
+TEST(Cli, CheckWarnsWhenTheTimeStepMakesTheRunVeryLong) {
+  fs::path dir = temp_dir("estimate");
+  std::ofstream(dir / "normal.deck") << steel_block(0.3);
+  std::ofstream(dir / "stiff.deck") << steel_block(0.4999);
+  const std::string out = " Problem/output_directory=" + (dir / "out").string();
+  auto number_after = [](const std::string& text, const std::string& label) {
+    const std::size_t at = text.find(label);
+    return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + label.size()));
+  };
+
+  Result normal = sh("check " + (dir / "normal.deck").string() + out);
+  EXPECT_EQ(normal.status, 0) << normal.output;
+  EXPECT_NE(normal.output.find("normal.deck: ok ("), std::string::npos) << normal.output;
+  EXPECT_NE(normal.output.find("estimate: 50 particles, first time step "), std::string::npos) << normal.output;
+  EXPECT_NE(normal.output.find("(the SPH scheme (CFL))"), std::string::npos) << normal.output;
+  const double steps = number_after(normal.output, "(the SPH scheme (CFL)), ");
+  EXPECT_GT(steps, 5e4) << normal.output;
+  EXPECT_LT(steps, 1e6) << normal.output;
+  EXPECT_EQ(normal.output.find("warning"), std::string::npos) << normal.output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "check writes nothing into the deck's output directory";
+
+  Result stiff = sh("check " + (dir / "stiff.deck").string() + out);
+  EXPECT_EQ(stiff.status, 0) << "a warning, not an error\n" << stiff.output;
+  EXPECT_NE(stiff.output.find("stiff.deck: ok ("), std::string::npos) << stiff.output;
+  EXPECT_NE(stiff.output.find("warning: the run will be very long: about "), std::string::npos) << stiff.output;
+  EXPECT_GT(number_after(stiff.output, "warning: the run will be very long: about "), 1e6) << stiff.output;
+  EXPECT_NE(stiff.output.find("limited by the SPH scheme (CFL): the sound speed is up to "), std::string::npos)
+      << stiff.output;
+  const double E = 200e9, nu = 0.4999, rho = 7800;
+  const double K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  EXPECT_NEAR(number_after(stiff.output, "the sound speed is up to "), std::sqrt((K + 4 * G / 3) / rho), 0.01 * 2.07e5)
+      << stiff.output;
+  EXPECT_NE(stiff.output.find("[Materials/steel/EOS]"), std::string::npos) << "names what sets c\n" << stiff.output;
+  EXPECT_NE(stiff.output.find("Poisson's ratio near 0.5"), std::string::npos) << stiff.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+
+  // A fixed step and a huge end time: the integrator is what limits.
+  Result huge = sh("check " + kQuickstart + " Problem/end_time=1e4s" + out);
+  EXPECT_EQ(huge.status, 0) << huge.output;
+  EXPECT_NE(huge.output.find("about 1e+07 time steps and 5e+09 particle-steps"), std::string::npos) << huge.output;
+  EXPECT_NE(huge.output.find("limited by integrator/leapfrog [Integrator]"), std::string::npos) << huge.output;
+  Result capped = sh("check " + kQuickstart + " Problem/end_time=1e4s Problem/max_steps=1000" + out);
+  EXPECT_EQ(capped.status, 0) << capped.output;
+  EXPECT_NE(capped.output.find("1e+03 steps to Problem/max_steps"), std::string::npos) << capped.output;
+  EXPECT_EQ(capped.output.find("warning"), std::string::npos) << capped.output;
+
+  // Nothing limits the step (no SPH scheme, no dt): run() would stop at once, check says why.
+  std::string without_dt = kThrownBlock;
+  without_dt.erase(without_dt.find("  dt = 1 ms\n"), 12);
+  std::ofstream(dir / "no-dt.deck") << without_dt;
+  Result no_dt = sh("check " + (dir / "no-dt.deck").string() + out);
+  EXPECT_EQ(no_dt.status, 0) << no_dt.output;
+  EXPECT_NE(no_dt.output.find("warning: cannot estimate the run's length: no module limits the time step"),
+            std::string::npos)
+      << no_dt.output;
+  fs::remove_all(dir);
+}
+
 // 'enable = false' leaves a module block out of the run: without the throw the block falls from
 // rest; a value that is not a boolean is an error at the value.
 TEST(Cli, EnableFalseLeavesABlockOut) {
