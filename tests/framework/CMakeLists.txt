@@ -18,4 +18,5 @@ add_dependencies(framework_tests adaptsph_geometry adaptsph_conditions adaptsph_
 # The progress display is tested as a unit, with a clock the test sets (test_progress.cpp).
 adaptsph_test(cli_tests SOURCES test_cli.cpp test_progress.cpp LIBRARIES adaptsph_cli)
 target_compile_definitions(cli_tests PRIVATE ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
-add_dependencies(cli_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output)
+add_dependencies(cli_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output
+  adaptsph_solid adaptsph_kernels)
