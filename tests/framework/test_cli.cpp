@@ -19,8 +19,9 @@ struct Result {
   std::string output;
 };
 
-Result sh(const std::string& args) {
-  std::string cmd = std::string(ADAPTSPH_EXE) + " " + args + " 2>&1";
+// A shell command line, with its exit status and what it wrote to stdout and stderr.
+Result sh_raw(const std::string& command) {
+  std::string cmd = command + " 2>&1";
   Result r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -30,6 +31,8 @@ Result sh(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+Result sh(const std::string& args) { return sh_raw(std::string(ADAPTSPH_EXE) + " " + args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -97,6 +100,35 @@ TEST(Cli, OverridesChangeTheRunWithoutEditingTheDeck) {
   fs::remove_all(out);
 }
 
+// Into a pipe, `run` writes plain progress lines: the first before the first step, the last at the
+// end time (test_progress.cpp has the throttling).
+TEST(Cli, RunIntoAPipeShowsProgressLines) {
+  fs::path out = temp_dir("progress");
+  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+                " Problem/end_time=0.1s Outputs/particles/interval=50ms");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nstep 0, t = 0 s (0.0 %), 500 particles\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nstep 100, t = 0.1 s (100.0 %), dt = 0.001 s, 500 particles\n"), std::string::npos)
+      << r.output;
+  EXPECT_LT(r.output.find("step 0,"), r.output.find("Finished: 100 steps")) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << "no terminal redraws in a pipe";
+  EXPECT_EQ(r.output.find("children"), std::string::npos) << "the deck does not adapt";
+  fs::remove_all(out);
+}
+
+// A run killed half-way has written its log so far: the output is flushed as it goes (into a
+// pipe, stdout is otherwise buffered until the process exits, and a killed process never does).
+TEST(Cli, AKilledRunHasWrittenItsLogSoFar) {
+  fs::path out = temp_dir("killed");
+  // About 1e8 steps: it runs until killed, 3 s in.
+  Result r = sh_raw("timeout -s KILL 3 " + std::string(ADAPTSPH_EXE) + " run " + kQuickstart +
+                    " Problem/output_directory=" + out.string() + " Problem/end_time=1e5s Outputs/particles/interval=1e5s");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("Running 'quickstart': 500 particles, 2D"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("step 0, t = 0 s (0.0 %), 500 particles"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
 TEST(Cli, BadOverrideIsAnInputError) {
   Result r = sh("check " + kQuickstart + " Outputs/partcles/interval=1ms");
   EXPECT_EQ(r.status, 1) << r.output;
@@ -123,6 +155,63 @@ TEST(Cli, UnknownCommandAndMissingDeck) {
   Result m = sh("check /nonexistent/deck.deck");
   EXPECT_EQ(m.status, 1);
   EXPECT_NE(m.output.find("cannot open deck file '/nonexistent/deck.deck'"), std::string::npos) << m.output;
+}
+
+// Each command has its own options: a misspelt one is answered with the nearest option of that
+// command, and one that belongs to another command says which.
+TEST(Cli, UnknownOptionNamesTheNearestOptionOfThatCommand) {
+  Result r = sh("pattern --kernel gaussian --pattern hexagonal --center --eps 0.6667 --alpha 0.95");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("unknown option '--center' for 'pattern'; did you mean '--centre'?"), std::string::npos)
+      << r.output;
+  Result path = sh("check " + kQuickstart + " --modul-path /tmp");
+  EXPECT_EQ(path.status, 1) << path.output;
+  EXPECT_NE(path.output.find("unknown option '--modul-path' for 'check'; did you mean '--module-path'?"),
+            std::string::npos)
+      << path.output;
+  Result other = sh("list --kernel gaussian");
+  EXPECT_EQ(other.status, 1) << other.output;
+  EXPECT_NE(other.output.find("unknown option '--kernel' for 'list'"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("'--kernel' is an option of 'pattern' and 'pattern-map'"), std::string::npos)
+      << other.output;
+  // No prefix guessing: --eps is not taken for pattern-map's --eps-range.
+  Result prefix = sh("pattern-map --kernel gaussian --pattern cubical --eps 0.5 -o /dev/null");
+  EXPECT_EQ(prefix.status, 1) << prefix.output;
+  EXPECT_NE(prefix.output.find("unknown option '--eps' for 'pattern-map'"), std::string::npos) << prefix.output;
+  EXPECT_NE(prefix.output.find("'--eps' is an option of 'pattern'"), std::string::npos) << prefix.output;
+  Result nothing_near = sh("list --frobnicate");
+  EXPECT_EQ(nothing_near.status, 1) << nothing_near.output;
+  EXPECT_EQ(nothing_near.output.find("did you mean"), std::string::npos) << nothing_near.output;
+  EXPECT_NE(nothing_near.output.find("options of 'list': --help, --version, --module-path"), std::string::npos)
+      << nothing_near.output;
+}
+
+TEST(Cli, UnknownCommandNamesTheNearestCommand) {
+  Result r = sh("pattern-mpa --kernel gaussian");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'pattern-mpa'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'pattern-map'?"), std::string::npos) << r.output;
+  Result far = sh("simulate deck");
+  EXPECT_EQ(far.status, 1) << far.output;
+  EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
+  Result early = sh("--kernel gaussian pattern");
+  EXPECT_EQ(early.status, 1) << early.output;
+  EXPECT_NE(early.output.find("the option '--kernel' comes before the command"), std::string::npos) << early.output;
+}
+
+TEST(Cli, EachCommandHasItsOwnHelp) {
+  for (const char* args : {"help pattern", "pattern --help"}) {
+    Result r = sh(args);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("options of 'pattern'"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("--alpha arg"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("--eps-range"), std::string::npos) << "pattern-map's option\n" << r.output;
+  }
+  Result all = sh("help");
+  EXPECT_EQ(all.status, 0) << all.output;
+  for (const char* command : {"  run DECK", "  check DECK", "  list [CATEGORY]", "  describe NAME", "  docs [-o FILE]",
+                              "  pattern --kernel K", "  pattern-map --kernel K", "  help [COMMAND]"})
+    EXPECT_NE(all.output.find(command), std::string::npos) << command << "\n" << all.output;
 }
 
 TEST(Cli, DocsMatchTheCommittedReference) {
@@ -229,6 +318,105 @@ TEST(Cli, HistoryReductionsOverAGroup) {
                          " 'Outputs/history/reductions=max:position_x:block:strain>1'");  // quoted: > is a shell redirection
   EXPECT_EQ(bad_field.status, 1) << bad_field.output;
   EXPECT_NE(bad_field.output.find("this scene has no particle field or component 'strain'"), std::string::npos) << bad_field.output;
+  fs::remove_all(dir);
+}
+
+// A small steel block (50 particles) with the SPH scheme: Poisson's ratio nu sets the sound speed
+// and so the CFL step, end time 10 ms.
+std::string steel_block(double nu, const std::string& integrator = "  type = leapfrog\n") {
+  return "nu = " + std::to_string(nu) + R"(
+[Problem]
+  dimension = 2
+  end_time = 10 ms
+[]
+[Kernel]
+  type = wendland_c4
+[]
+[Geometry]
+  [block]
+    type = box
+    origin = '0 0'
+    size = '10 mm 5 mm'
+    spacing = 1 mm
+    density = 7800 kg/m^3
+  []
+[]
+[Materials]
+  [steel]
+    density = 7800 kg/m^3
+    youngs_modulus = 200 GPa
+    poisson_ratio = ${nu}
+    [EOS]
+      type = mie_gruneisen
+    []
+    [Strength]
+      type = elastic
+    []
+  []
+[]
+[Integrator]
+)" + integrator + "[]\n";
+}
+
+// `check` sets the deck up, evaluates the forces once and estimates the run from its first time
+// step: nu = 0.3 gives about 1.3e5 steps, nu = 0.4999 a sound speed 35 times higher and a warning,
+// before anyone waits for the run. The numbers are checked against the longitudinal sound speed
+// c = sqrt((K + 4 G / 3) / rho) with K = E / (3 (1 - 2 nu)), G = E / (2 (1 + nu)).
+TEST(Cli, CheckWarnsWhenTheTimeStepMakesTheRunVeryLong) {
+  fs::path dir = temp_dir("estimate");
+  std::ofstream(dir / "normal.deck") << steel_block(0.3);
+  std::ofstream(dir / "stiff.deck") << steel_block(0.4999);
+  const std::string out = " Problem/output_directory=" + (dir / "out").string();
+  auto number_after = [](const std::string& text, const std::string& label) {
+    const std::size_t at = text.find(label);
+    return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + label.size()));
+  };
+
+  Result normal = sh("check " + (dir / "normal.deck").string() + out);
+  EXPECT_EQ(normal.status, 0) << normal.output;
+  EXPECT_NE(normal.output.find("normal.deck: ok ("), std::string::npos) << normal.output;
+  EXPECT_NE(normal.output.find("estimate: 50 particles, first time step "), std::string::npos) << normal.output;
+  EXPECT_NE(normal.output.find("(the SPH scheme (CFL))"), std::string::npos) << normal.output;
+  const double steps = number_after(normal.output, "(the SPH scheme (CFL)), ");
+  EXPECT_GT(steps, 5e4) << normal.output;
+  EXPECT_LT(steps, 1e6) << normal.output;
+  EXPECT_EQ(normal.output.find("warning"), std::string::npos) << normal.output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "check writes nothing into the deck's output directory";
+
+  Result stiff = sh("check " + (dir / "stiff.deck").string() + out);
+  EXPECT_EQ(stiff.status, 0) << "a warning, not an error\n" << stiff.output;
+  EXPECT_NE(stiff.output.find("stiff.deck: ok ("), std::string::npos) << stiff.output;
+  EXPECT_NE(stiff.output.find("warning: the run will be very long: about "), std::string::npos) << stiff.output;
+  EXPECT_GT(number_after(stiff.output, "warning: the run will be very long: about "), 1e6) << stiff.output;
+  EXPECT_NE(stiff.output.find("limited by the SPH scheme (CFL): the sound speed is up to "), std::string::npos)
+      << stiff.output;
+  const double E = 200e9, nu = 0.4999, rho = 7800;
+  const double K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  EXPECT_NEAR(number_after(stiff.output, "the sound speed is up to "), std::sqrt((K + 4 * G / 3) / rho), 0.01 * 2.07e5)
+      << stiff.output;
+  EXPECT_NE(stiff.output.find("[Materials/steel/EOS]"), std::string::npos) << "names what sets c\n" << stiff.output;
+  EXPECT_NE(stiff.output.find("Poisson's ratio near 0.5"), std::string::npos) << stiff.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+
+  // A fixed step and a huge end time: the integrator is what limits.
+  Result huge = sh("check " + kQuickstart + " Problem/end_time=1e4s" + out);
+  EXPECT_EQ(huge.status, 0) << huge.output;
+  EXPECT_NE(huge.output.find("about 1e+07 time steps and 5e+09 particle-steps"), std::string::npos) << huge.output;
+  EXPECT_NE(huge.output.find("limited by integrator/leapfrog [Integrator]"), std::string::npos) << huge.output;
+  Result capped = sh("check " + kQuickstart + " Problem/end_time=1e4s Problem/max_steps=1000" + out);
+  EXPECT_EQ(capped.status, 0) << capped.output;
+  EXPECT_NE(capped.output.find("1e+03 steps to Problem/max_steps"), std::string::npos) << capped.output;
+  EXPECT_EQ(capped.output.find("warning"), std::string::npos) << capped.output;
+
+  // Nothing limits the step (no SPH scheme, no dt): run() would stop at once, check says why.
+  std::string without_dt = kThrownBlock;
+  without_dt.erase(without_dt.find("  dt = 1 ms\n"), 12);
+  std::ofstream(dir / "no-dt.deck") << without_dt;
+  Result no_dt = sh("check " + (dir / "no-dt.deck").string() + out);
+  EXPECT_EQ(no_dt.status, 0) << no_dt.output;
+  EXPECT_NE(no_dt.output.find("warning: cannot estimate the run's length: no module limits the time step"),
+            std::string::npos)
+      << no_dt.output;
   fs::remove_all(dir);
 }
 

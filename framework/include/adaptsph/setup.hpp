@@ -73,6 +73,15 @@ struct RunSummary {
   double wall_seconds = 0.0;
 };
 
+/// The largest step the modules allow on a state, and which module limits it ("the SPH scheme
+/// (CFL)" for the framework's own). dt is infinite when no module sets a limit.
+struct TimeStepLimit {
+  double dt;
+  std::string limiter;
+  bool by_sph_scheme = false;
+};
+ADAPTSPH_API TimeStepLimit time_step_limit(const Plan& plan, const Simulation& sim);
+
 /// Called after each stage of each step (the state as the next stage will see it), for tests and
 /// tools that check invariants along a run; it may not change the particle set.
 using StageObserver = std::function<void(Stage, const Simulation&)>;

@@ -39,17 +39,7 @@ void check_finite(const Simulation& sim) {
 // collapsed to a millionth of the first (`first_dt`, 0 before the first step): the state is
 // blowing up.
 double stable_time_step(const Plan& plan, const Simulation& sim, double first_dt) {
-  double dt = std::numeric_limits<double>::infinity();
-  std::string limiter;
-  auto consider = [&](const Module& m, const std::string& label) {
-    double d = m.stable_time_step(sim);
-    if (d < dt) {
-      dt = d;
-      limiter = label;
-    }
-  };
-  for (const auto& m : plan.modules) consider(*m.module, m.label());
-  for (const auto& m : plan.framework_modules) consider(*m, "the SPH scheme (CFL)");
+  const auto [dt, limiter, by_sph] = time_step_limit(plan, sim);
   if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
   const double first = first_dt > 0.0 ? first_dt : dt;  // a first step of 0 or NaN fails too
   if (!(dt > 1e-6 * first))
@@ -60,6 +50,15 @@ double stable_time_step(const Plan& plan, const Simulation& sim, double first_dt
 }
 
 }  // namespace
+
+TimeStepLimit time_step_limit(const Plan& plan, const Simulation& sim) {
+  TimeStepLimit limit{std::numeric_limits<double>::infinity(), "", false};
+  for (const auto& m : plan.modules)
+    if (const double d = m.module->stable_time_step(sim); d < limit.dt) limit = {d, m.label(), false};
+  for (const auto& m : plan.framework_modules)
+    if (const double d = m->stable_time_step(sim); d < limit.dt) limit = {d, "the SPH scheme (CFL)", true};
+  return limit;
+}
 
 RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   auto wall_start = std::chrono::steady_clock::now();
@@ -90,6 +89,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   auto finish_all = [&] {
     for (auto& m : plan.modules) m.module->finish(sim);
     for (auto& m : plan.framework_modules) m->finish(sim);
+    log.flush();  // what the modules said at the end is out, also when the run stops
   };
   if (plan.kernel) {
     sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
@@ -101,8 +101,9 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     for (auto& m : plan.framework_modules) m->setup(sim);
     prepare_reset();
     if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
+    // Flushed, with what setup logged: the log of a run killed later shows that it started.
     log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
-        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s\n";
+        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
     run_part(StepPart::forces);
     run_part(StepPart::record);
     const double end = plan.settings.end_time;
@@ -133,7 +134,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time\n";
   plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
-  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << '\n';
+  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << std::endl;
   return r;
 }
 
