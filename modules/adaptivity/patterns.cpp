@@ -37,15 +37,13 @@ std::string short_number(double v) {
 class Pattern : public RefinementPatternModule {
  public:
   Pattern(const ModuleArgs& a, std::string name)
-      : name_(std::move(name)), block_(a.block_path), eps_(a.params.real("dispersion")),
+      : name_(std::move(name)), errors_(a.params), eps_(a.params.real("dispersion")),
         alpha_(a.params.real("smoothing_length_ratio")), centre_(a.params.boolean("centre")),
-        optimised_(a.params.string("masses") == "optimised"), eps_where_(a.params.where("dispersion")),
-        alpha_where_(a.params.where("smoothing_length_ratio")) {
+        optimised_(a.params.string("masses") == "optimised") {
     const auto names = pattern_names(a.dimension);
     if (std::find(names.begin(), names.end(), name_) == names.end())
-      throw InputError(SourceLocation{}, "[" + block_ + "] the " + name_ + " pattern does not exist in " +
-                                             std::to_string(a.dimension) + "D",
-                       {"patterns in " + std::to_string(a.dimension) + "D: " + join(names)});
+      throw errors_.block_error("the " + name_ + " pattern does not exist in " + std::to_string(a.dimension) + "D",
+                                {"patterns in " + std::to_string(a.dimension) + "D: " + join(names)});
   }
 
   const SplitPattern& pattern(const KernelModule& kernel, const std::string& kernel_name, int dimension) const override {
@@ -61,10 +59,10 @@ class Pattern : public RefinementPatternModule {
 
   SplitPattern compute(const KernelModule& kernel, const std::string& kernel_name, int dimension) const {
     if (eps_ >= kernel.support())
-      throw InputError(eps_where_, "[" + block_ + "] dispersion = " + short_number(eps_) +
-                                       " is not below the support of kernel " + kernel_name + " (" +
-                                       short_number(kernel.support()) + " h)",
-                       {"the children must stay inside the parent's support; the paper uses 0.5 (cubical) and "
+      throw errors_.param_error("dispersion",
+                                short_number(eps_) + " is not below the support of kernel " + kernel_name + " (" +
+                                    short_number(kernel.support()) + " h)",
+                                {"the children must stay inside the parent's support; the paper uses 0.5 (cubical) and "
                         "2/3 (hexagonal, triangular)"});
     SplitPattern p;
     p.offsets = pattern_offsets(name_, dimension, eps_, centre_);
@@ -95,18 +93,18 @@ class Pattern : public RefinementPatternModule {
       notes.push_back("the nearest smoothing_length_ratio with positive masses is " + fixed(nearest, 3) +
                       " (the sign changes at alpha = " + fixed(boundary, 4) + ")");
     notes.push_back("or set masses = equal; `adaptsph pattern-map` maps where the optimised masses are positive");
-    throw InputError(alpha_where_,
-                     "[" + block_ + "] the " + label() + " (kernel " + kernel_name + ", eps = " +
+    throw errors_.param_error("smoothing_length_ratio",
+                     "the " + label() + " (kernel " + kernel_name + ", eps = " +
                          short_number(eps_) + ", alpha = " + short_number(alpha_) + ", " + std::to_string(dimension) +
                          "D) gives child " + std::to_string(child) + (centre_ && child == 0 ? " (the centre)" : "") +
                          " the optimised mass fraction lambda = " + short_number(p.lambda[child]) + " <= 0",
                      std::move(notes));
   }
 
-  std::string name_, block_;
+  std::string name_;
+  BlockErrors errors_;
   double eps_, alpha_;
   bool centre_, optimised_;
-  SourceLocation eps_where_, alpha_where_;
   mutable std::mutex mutex_;
   mutable std::map<std::pair<std::string, int>, SplitPattern> cache_;
 };

@@ -28,7 +28,7 @@ class BodyVtk : public Module {
   explicit BodyVtk(const ModuleArgs& a)
       : interval_(a.params.real("interval")),
         names_(a.params.names("bodies")),
-        where_(a.params.where("bodies")),
+        errors_(a.params),
         prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
 
   void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output); }
@@ -62,8 +62,8 @@ class BodyVtk : public Module {
     for (const auto& n : names) {
       const Body* b = sim.bodies.find(n);
       if (!b)
-        throw InputError(where_, "[Outputs] 'bodies': there is no body '" + n + "'",
-                         {suggestion_note(n, sim.bodies.names(), "bodies")});
+        throw errors_.param_error("bodies", "there is no body '" + n + "'",
+                                  {suggestion_note(n, sim.bodies.names(), "bodies")});
       series_.push_back({b, {}});
     }
   }
@@ -137,7 +137,7 @@ class BodyVtk : public Module {
 
   double interval_;
   std::vector<std::string> names_;
-  SourceLocation where_;
+  BlockErrors errors_;
   std::string prefix_;
   fs::path dir_;
   double next_ = 0.0, last_time_ = -1.0;

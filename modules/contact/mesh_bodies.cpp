@@ -29,13 +29,8 @@ namespace fs = std::filesystem;
 
 Vec3 to3(const std::vector<double>& v) { return {v.size() > 0 ? v[0] : 0.0, v.size() > 1 ? v[1] : 0.0, v.size() > 2 ? v[2] : 0.0}; }
 
-InputError param_error(const Params& p, const std::string& name, const std::string& block, const std::string& what,
-                       std::vector<std::string> notes = {}) {
-  return InputError(p.where(name), "[" + block + "] '" + name + "': " + what, std::move(notes));
-}
-
 // Builds the body-frame-free world mesh of each shape from its parameters.
-TriangleMesh build_shape(const std::string& type, const Params& p, const std::string& block, int dim) {
+TriangleMesh build_shape(const std::string& type, const Params& p, int dim) {
   auto length = [&](const char* n) { return p.real(n); };
   if (type == "mesh_file") {
     fs::path file = p.string("file");
@@ -44,7 +39,7 @@ TriangleMesh build_shape(const std::string& type, const Params& p, const std::st
     try {
       m = read_mesh_file(file);
     } catch (const std::exception& e) {
-      throw param_error(p, "file", block, e.what());
+      throw p.param_error("file", e.what());
     }
     const double scale = p.real("scale");
     const Vec3 shift = p.has("translation") ? to3(p.vector("translation")) : Vec3{0.0, 0.0, 0.0};
@@ -54,7 +49,7 @@ TriangleMesh build_shape(const std::string& type, const Params& p, const std::st
   }
   if (type == "plane") {
     Vec3 n = normalized(to3(p.vector("normal")));
-    if (norm(n) == 0) throw param_error(p, "normal", block, "the normal must not be zero");
+    if (norm(n) == 0) throw p.param_error("normal", "the normal must not be zero");
     const int div = static_cast<int>(p.integer("divisions"));
     if (dim == 2) return make_segment(to3(p.vector("point")), n, length("length"), div);
     return make_plane(to3(p.vector("point")), n, length("length"), p.has("width") ? length("width") : length("length"), div);
@@ -62,7 +57,7 @@ TriangleMesh build_shape(const std::string& type, const Params& p, const std::st
   if (type == "cuboid") {
     Vec3 lo = to3(p.vector("origin")), size = to3(p.vector("size"));
     for (int d = 0; d < dim; ++d)
-      if (!(size[d] > 0)) throw param_error(p, "size", block, "every edge length must be positive");
+      if (!(size[d] > 0)) throw p.param_error("size", "every edge length must be positive");
     if (dim == 2) {
       lo[2] = -0.5 * kPrismDepth;
       size[2] = kPrismDepth;
@@ -73,15 +68,14 @@ TriangleMesh build_shape(const std::string& type, const Params& p, const std::st
     const Vec3 c = to3(p.vector("centre"));
     const int seg = static_cast<int>(p.integer("segments"));
     if (dim == 2) return extrude(circle_outline(c[0], c[1], length("radius"), seg), -0.5 * kPrismDepth, 0.5 * kPrismDepth);
-    if (!p.has("length")) throw InputError(p.where("radius"), "[" + block + "] a cylinder in 3D needs 'length'");
+    if (!p.has("length")) throw p.param_error("radius", "a cylinder in 3D needs 'length'");
     return make_cylinder(c, to3(p.vector("axis")), length("radius"), length("length"), seg);
   }
   if (type == "torus") {
     if (dim == 2)
-      throw InputError(p.where("major_radius"), "[" + block + "] a torus exists in 3D only",
-                       {"in 2D, use two cylinders (discs) for its cross-section"});
+      throw p.param_error("major_radius", "a torus exists in 3D only", {"in 2D, use two cylinders (discs) for its cross-section"});
     if (!(p.real("minor_radius") < p.real("major_radius")))
-      throw param_error(p, "minor_radius", block, "must be smaller than major_radius (a ring torus)");
+      throw p.param_error("minor_radius", "must be smaller than major_radius (a ring torus)");
     return make_torus(to3(p.vector("centre")), to3(p.vector("axis")), length("major_radius"), length("minor_radius"),
                       static_cast<int>(p.integer("segments")), static_cast<int>(p.integer("tube_segments")));
   }
@@ -91,7 +85,7 @@ TriangleMesh build_shape(const std::string& type, const Params& p, const std::st
     outline = cutting_tool_outline(p.real("rake_angle"), p.real("clearance_angle"), p.real("edge_radius"),
                                    p.real("face_length"), static_cast<int>(p.integer("arc_segments")));
   } catch (const std::invalid_argument& e) {
-    throw param_error(p, std::string(e.what()).rfind("edge", 0) == 0 ? "edge_radius" : "rake_angle", block, e.what());
+    throw p.param_error(std::string(e.what()).rfind("edge", 0) == 0 ? "edge_radius" : "rake_angle", e.what());
   }
   const bool towards_plus_x = p.string("direction") == "+x";
   const Vec3 tip = to3(p.vector("tip"));
@@ -127,8 +121,8 @@ class MeshBody : public Module {
  public:
   MeshBody(const ModuleArgs& a, const std::string& type) : block_(a.block_path), name_(a.block_name), dim_(a.dimension) {
     const Params& p = a.params;
-    mesh_ = build_shape(type, p, block_, dim_);
-    if (mesh_.triangles.empty()) throw InputError(p.where("motion"), "[" + block_ + "] the mesh has no triangles");
+    mesh_ = build_shape(type, p, dim_);
+    if (mesh_.triangles.empty()) throw p.block_error("the mesh has no triangles");
     closed_problem_ = closedness_problem(mesh_);
     // Closed meshes are oriented outwards, whatever the file said.
     if (closed_problem_.empty() && mass_properties(mesh_).volume < 0) flip_orientation(mesh_);
@@ -136,16 +130,13 @@ class MeshBody : public Module {
     motion_ = motion == "fixed" ? Motion::fixed : motion == "prescribed" ? Motion::prescribed : Motion::rigid;
     if (motion_ == Motion::prescribed) {
       if (!p.has("velocity"))
-        throw InputError(p.where("motion"), "[" + block_ + "] motion = prescribed needs 'velocity'",
-                         {"e.g. velocity = '-2 m/s, 0' or '0, -v0 * min(t / t_ramp, 1)'"});
+        throw p.param_error("motion", "prescribed needs 'velocity'", {"e.g. velocity = '-2 m/s, 0' or '0, -v0 * min(t / t_ramp, 1)'"});
       velocity_ = p.vector_function("velocity");
       for (const auto& c : velocity_.components)
         if (c.uses_space())
-          throw InputError(p.where("velocity"), "[" + block_ + "] a body's velocity may depend on t only, not on x, y, z",
-                           {"the whole mesh moves as one; rotation is not prescribed"});
+          throw p.param_error("velocity", "a body's velocity may depend on t only, not on x, y, z", {"the whole mesh moves as one; rotation is not prescribed"});
     } else if (p.has("velocity")) {
-      throw InputError(p.where("velocity"), "[" + block_ + "] 'velocity' needs motion = prescribed",
-                       {"a rigid body starts with 'initial_velocity'"});
+      throw p.param_error("velocity", "needs motion = prescribed", {"a rigid body starts with 'initial_velocity'"});
     }
     if (motion_ == Motion::rigid) setup_rigid(p);
   }
@@ -218,9 +209,8 @@ class MeshBody : public Module {
     Vec3 centre{0.0, 0.0, 0.0};
     if (p.has("density")) {
       if (!closed)
-        throw InputError(p.where("density"), "[" + block_ + "] the mass cannot follow from 'density': the mesh is not closed",
-                         {closed_problem_, "give 'mass', 'inertia' and 'centre_of_mass' instead"});
-      if (p.has("mass")) throw InputError(p.where("mass"), "[" + block_ + "] give 'mass' or 'density', not both");
+        throw p.param_error("density", "the mass cannot follow from 'density': the mesh is not closed", {closed_problem_, "give 'mass', 'inertia' and 'centre_of_mass' instead"});
+      if (p.has("mass")) throw p.param_error("mass", "give 'mass' or 'density', not both");
       const double rho = p.real("density");
       mass_ = rho * mp.volume * per_thickness;
       for (int i = 0; i < 3; ++i)
@@ -235,14 +225,13 @@ class MeshBody : public Module {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) inertia(i, j) = mass_ / mp.volume * mp.inertia[3 * i + j];
       } else {
-        throw InputError(p.where("mass"), "[" + block_ + "] a rigid body with an open mesh needs 'inertia'",
-                         {closed_problem_});
+        throw p.param_error("mass", "a rigid body with an open mesh needs 'inertia'", {closed_problem_});
       }
       if (p.has("centre_of_mass")) centre = to3(p.vector("centre_of_mass"));
       else if (closed) centre = mp.centroid;
-      else throw InputError(p.where("mass"), "[" + block_ + "] a rigid body with an open mesh needs 'centre_of_mass'");
+      else throw p.param_error("mass", "a rigid body with an open mesh needs 'centre_of_mass'");
     } else {
-      throw InputError(p.where("motion"), "[" + block_ + "] motion = rigid needs 'density' (closed meshes) or 'mass'");
+      throw p.param_error("motion", "rigid needs 'density' (closed meshes) or 'mass'");
     }
     if (dim_ == 2) centre[2] = 0.0;
     if (p.has("centre_of_mass") && p.has("density")) centre = to3(p.vector("centre_of_mass"));
@@ -257,8 +246,7 @@ class MeshBody : public Module {
       principal_ = {0.0, 0.0, inertia(2, 2)};
     }
     if (!(principal_[2] > 0) || (dim_ == 3 && !(principal_[0] > 0)))
-      throw InputError(p.where(p.has("inertia") ? "inertia" : "motion"),
-                       "[" + block_ + "] the moments of inertia must be positive");
+      throw p.param_error(p.has("inertia") ? "inertia" : "motion", "the moments of inertia must be positive");
     for (auto& v : mesh_.vertices) {
       Eigen::Vector3d X = axes.transpose() * Eigen::Vector3d(v[0] - centre[0], v[1] - centre[1], v[2] - centre[2]);
       v = {X[0], X[1], X[2]};

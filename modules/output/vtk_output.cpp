@@ -32,7 +32,7 @@ class VtkOutput : public Module {
       : interval_(a.params.real("interval")),
         fields_(a.params.names("fields")),
         explicit_fields_(a.params.where("fields").known()),
-        where_(a.params.where("fields")),
+        errors_(a.params),
         prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
 
   void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output); }
@@ -47,8 +47,8 @@ class VtkOutput : public Module {
       if (exists)
         present.push_back(f);
       else if (explicit_fields_)
-        throw InputError(where_, "[Outputs] 'fields': this scene has no particle field '" + f + "'",
-                         {suggestion_note(f, available, "fields in this scene")});
+        throw errors_.param_error("fields", "this scene has no particle field '" + f + "'",
+                                  {suggestion_note(f, available, "fields in this scene")});
     }
     fields_ = present;
     dir_ = sim.output_directory();
@@ -155,7 +155,7 @@ class VtkOutput : public Module {
   double interval_;
   std::vector<std::string> fields_;
   bool explicit_fields_;
-  SourceLocation where_;
+  BlockErrors errors_;
   std::string prefix_;
   fs::path dir_;
   double next_ = 0.0;

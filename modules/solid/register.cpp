@@ -9,13 +9,14 @@ namespace adaptsph::solid {
 
 MaterialConstants MaterialConstants::from(const ModuleArgs& a) {
   if (!a.material)
-    throw InputError(SourceLocation{}, "[" + a.block_path + "] a material model belongs inside [Materials/<name>]");
+    throw a.params.block_error("a material model belongs inside [Materials/<name>]");
   MaterialConstants m;
   m.block = a.block_path.substr(0, a.block_path.rfind('/'));
   m.density = a.material->real("density");
   if (a.material->has("youngs_modulus")) m.youngs_modulus = a.material->real("youngs_modulus");
   if (a.material->has("poisson_ratio")) m.poisson_ratio = a.material->real("poisson_ratio");
   m.groups = a.material->names("groups");
+  m.errors = BlockErrors(*a.material);
   return m;
 }
 
@@ -24,8 +25,7 @@ void MaterialConstants::require_elastic(const std::string& model) const {
   if (youngs_modulus <= 0) missing.push_back("youngs_modulus");
   if (poisson_ratio < -1) missing.push_back("poisson_ratio");
   if (!missing.empty())
-    throw InputError(SourceLocation{}, "[" + block + "] " + model + " needs " + join(missing, " and ") +
-                                           " in the material block");
+    throw errors.block_error(model + " needs " + join(missing, " and ") + " in the material block");
 }
 
 namespace {

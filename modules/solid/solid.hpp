@@ -20,6 +20,7 @@ struct MaterialConstants {
   double youngs_modulus = 0.0; ///< 0 when not given
   double poisson_ratio = -2.0; ///< < -1 when not given
   std::vector<std::string> groups;
+  BlockErrors errors;  ///< errors about the material block, at its place in the deck
 
   static MaterialConstants from(const ModuleArgs& a);
   /// Young's modulus and Poisson's ratio, or an InputError naming the model that needs them.
