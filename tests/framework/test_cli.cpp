@@ -1,4 +1,6 @@
 // The adaptsph command line, run the way a user runs it.
+#include "../support/shell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -14,25 +16,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output;
-};
+using Result = adaptsph::testing::ShellResult;
+using adaptsph::testing::shell_quote;
 
 // A shell command line, with its exit status and what it wrote to stdout and stderr.
-Result sh_raw(const std::string& command) {
-  std::string cmd = command + " 2>&1";
-  Result r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result sh_raw(const std::string& command) { return adaptsph::testing::run_shell(command + " 2>&1"); }
 
-Result sh(const std::string& args) { return sh_raw(std::string(ADAPTSPH_EXE) + " " + args); }
+Result sh(const std::string& args) { return sh_raw(shell_quote(ADAPTSPH_EXE) + " " + args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
