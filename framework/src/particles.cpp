@@ -37,7 +37,6 @@ const FieldSpec* find_standard_field(const std::string& name) {
 
 Particles::Particles(int dimension) : dimension_(dimension) {
   if (dimension != 2 && dimension != 3) throw std::invalid_argument("particles are 2D or 3D");
-  touch();
   for (const char* core : {"position", "velocity", "mass", "h"}) add_field(*find_standard_field(core));
 }
 
@@ -74,9 +73,9 @@ std::array<double, 3> Particles::point(std::size_t i) const {
   return q;
 }
 
-void Particles::touch() {
+std::uint64_t Particles::new_revision() {
   static std::atomic<std::uint64_t> counter{0};
-  revision_ = ++counter;
+  return ++counter;
 }
 
 std::size_t Particles::append(std::size_t n) {

@@ -40,6 +40,31 @@ TEST(Particles, AppendGivesFreshIdsAndRemoveCompactsInOrder) {
   EXPECT_EQ(p.id[first], 8);
 }
 
+TEST(Particles, RevisionChangesWithAppendAndRemoveAndIsOwnToEachCopy) {
+  Particles p(2), other(2);
+  EXPECT_NE(p.revision(), other.revision());
+  std::uint64_t r = p.revision();
+  p.append(2);
+  EXPECT_NE(p.revision(), r);
+  r = p.revision();
+  p.remove({1, 0});
+  EXPECT_NE(p.revision(), r);
+  // Copies and moves, both ways, never share a revision with the object they came from.
+  Particles copy = p;
+  EXPECT_NE(copy.revision(), p.revision());
+  r = p.revision();
+  Particles moved = std::move(p);
+  EXPECT_NE(moved.revision(), r);
+  EXPECT_NE(p.revision(), r);
+  r = other.revision();
+  other = copy;
+  EXPECT_NE(other.revision(), r);
+  EXPECT_NE(other.revision(), copy.revision());
+  other = std::move(copy);
+  EXPECT_NE(other.revision(), copy.revision());
+  EXPECT_EQ(other.size(), 1u);
+}
+
 TEST(Particles, GroupsByName) {
   Particles p(2);
   EXPECT_EQ(p.group_index("specimen"), 0);

@@ -56,10 +56,10 @@ class ADAPTSPH_API Particles {
   void reserve(std::size_t n);
   /// Removes the particles whose flag is set, keeping the others in order.
   void remove(const std::vector<char>& flags);
-  /// Changes whenever particles are appended or removed (unique across Particles objects), so a
-  /// cached look-up by index knows it must find its particles by id again, even when as many were
-  /// added as removed.
-  std::uint64_t revision() const { return revision_; }
+  /// Changes whenever particles are appended or removed (unique across Particles objects, copies
+  /// and moves included), so a cached look-up by index knows it must find its particles by id
+  /// again, even when as many were added as removed.
+  std::uint64_t revision() const { return revision_.value; }
 
   /// Named particle groups (a geometry block's name, a grip); index into group names.
   int group_index(const std::string& name);  ///< adds the name if new
@@ -81,11 +81,30 @@ class ADAPTSPH_API Particles {
   std::unordered_map<std::int64_t, Retired> retired;
 
  private:
-  void touch();
+  void touch() { revision_.value = new_revision(); }
+  static std::uint64_t new_revision();
+
+  // A copy or a move gets a revision of its own, and so does the object moved from: no two
+  // states that can differ share one (field handles cache their look-up on it).
+  struct Revision {
+    std::uint64_t value = new_revision();
+    Revision() = default;
+    Revision(const Revision&) {}
+    Revision(Revision&& from) noexcept { from.value = new_revision(); }
+    Revision& operator=(const Revision&) {
+      value = new_revision();
+      return *this;
+    }
+    Revision& operator=(Revision&& from) noexcept {
+      value = new_revision();
+      from.value = new_revision();
+      return *this;
+    }
+  };
 
   int dimension_;
   std::int64_t next_id_ = 0;
-  std::uint64_t revision_ = 0;
+  Revision revision_;
   std::map<std::string, FieldArray> fields_;
   std::vector<std::string> group_names_;
 };
