@@ -276,7 +276,7 @@ class Coarsening : public Module {
     options_.newton_iterations = static_cast<int>(params.integer("newton_iterations"));
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::coarsening)
         .reads({"position", "velocity", "mass", "h"})
         .writes({"position", "velocity", "mass", "h", "refined_at_step"});

@@ -138,7 +138,7 @@ class Refinement : public Module {
     options_.velocity = params.string("child_velocity") == "copy" ? ChildVelocity::copy : ChildVelocity::interpolate;
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement)
         .reads({"position", "velocity", "mass", "h"})
         .writes({"position", "velocity", "mass", "h", "refined_at_step"});

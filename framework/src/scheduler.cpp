@@ -29,13 +29,46 @@ Diagnostics Scheduler::check_fields(const std::vector<std::string>& always_prese
     for (const auto& use : e.declaration.stages()) provided.insert(use.writes.begin(), use.writes.end());
   }
   Diagnostics diag;
+  auto unprovided = [&](const Entry& e, const std::string& f, const std::string& when) {
+    if (provided.count(f)) return;
+    diag.error({}, when + e.label + " reads particle field '" + f + "', but no module writes it")
+        .notes.push_back("add a module that provides '" + f + "', or remove " + e.label);
+  };
   for (const auto& e : entries_) {
-    for (const auto& use : e.declaration.stages()) {
-      for (const auto& f : use.reads) {
-        if (provided.count(f)) continue;
-        diag.error({}, std::string("stage '") + to_string(use.stage) + "': " + e.label + " reads particle field '" + f +
-                           "', but no module writes it")
-            .notes.push_back("add a module that provides '" + f + "', or remove " + e.label);
+    for (const auto& use : e.declaration.stages())
+      for (const auto& f : use.reads) unprovided(e, f, std::string("stage '") + to_string(use.stage) + "': ");
+    for (const auto& f : e.declaration.reads_when_called()) unprovided(e, f, "");
+  }
+
+  // Each typed handle against the field's kind: a module's definition, else the standard one.
+  struct Known {
+    FieldKind kind;
+    std::string source;
+  };
+  std::map<std::string, Known> known;
+  for (const auto& f : standard_fields()) known[f.name] = {f.kind, "a standard field"};
+  for (const auto& e : entries_)
+    for (const auto& spec : e.declaration.defined()) known[spec.name] = {spec.kind, "defined by " + e.label};
+  auto kind_name = [](FieldKind k) {
+    return k == FieldKind::scalar ? "a scalar" : k == FieldKind::vector ? "a vector" : "a tensor";
+  };
+  auto kind_type = [](FieldKind k) {
+    return k == FieldKind::scalar ? "Scalar" : k == FieldKind::vector ? "Vector" : "Tensor";
+  };
+  for (const auto& e : entries_) {
+    std::set<std::pair<std::string, FieldKind>> seen;  // a field used at two stages is reported once
+    for (const auto& t : e.declaration.typed_fields()) {
+      if (!seen.insert({t.field, t.kind}).second) continue;
+      auto it = known.find(t.field);
+      if (it == known.end()) {
+        if (t.if_present) continue;
+        diag.error({}, e.label + " declares particle field '" + t.field + "' as " + kind_name(t.kind) +
+                           ", but no module defines it and it is not a standard field")
+            .notes.push_back("a module that introduces a field declares it with ModuleDeclaration::defines()");
+      } else if (it->second.kind != t.kind) {
+        diag.error({}, e.label + " declares particle field '" + t.field + "' as " + kind_name(t.kind) + ", but it is " +
+                           kind_name(it->second.kind) + " field (" + it->second.source + ")")
+            .notes.push_back(std::string("declare it with <") + kind_type(it->second.kind) + ">");
       }
     }
   }
@@ -52,6 +85,7 @@ std::vector<FieldSpec> Scheduler::fields() const {
     for (const auto& spec : e.declaration.defined()) out[spec.name] = spec;
   for (const auto& e : entries_) {
     for (const auto& f : e.declaration.initialised()) note(f);
+    for (const auto& f : e.declaration.reads_when_called()) note(f);
     for (const auto& use : e.declaration.stages()) {
       for (const auto& f : use.reads) note(f);
       for (const auto& f : use.writes) note(f);

@@ -65,7 +65,7 @@ namespace {
 
 class NeighbourSearch : public Module {
  public:
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::neighbour_search).reads({"position", "h"});
   }
   void run(Stage, Simulation& sim) override {
@@ -112,7 +112,7 @@ class Continuity : public Module {
   Continuity(std::vector<MaterialGroups> m, bool correct, bool share)
       : materials_(std::move(m)), correct_(correct), share_(correct && share) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
     std::vector<std::string> writes = {"density", "density_rate", "velocity_gradient"};
     if (share_) {
@@ -237,7 +237,7 @@ class Momentum : public Module {
         correct_(sph.boolean("gradient_correction") && sph.boolean("momentum_correction")),
         deviatoric_(deviatoric) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
     std::vector<std::string> reads = {"position", "velocity", "mass", "h", "density", "pressure", "sound_speed",
                                       "velocity_gradient"};

@@ -16,7 +16,7 @@ template <class Criterion, Stage stage>
 class RegionCriterion : public Criterion {
  public:
   explicit RegionCriterion(const ModuleArgs& a) : region_(a.params.function("region")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(stage).reads({"position"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(stage).reads({"position"}); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (region_(sim.particles.point(i), sim.time) != 0.0) wants[i] = 1;

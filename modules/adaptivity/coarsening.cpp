@@ -21,7 +21,7 @@ namespace {
 class VonMisesBelow : public CoarseningCriterion {
  public:
   explicit VonMisesBelow(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::coarsening).reads({"von_mises"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::coarsening).reads({"von_mises"}); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* vm = sim.particles.field("von_mises").data.data();
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
@@ -35,7 +35,7 @@ class VonMisesBelow : public CoarseningCriterion {
 class SpeedBelow : public CoarseningCriterion {
  public:
   explicit SpeedBelow(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::coarsening).reads({"velocity"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::coarsening).reads({"velocity"}); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
     const double* v = p.field("velocity").data.data();
@@ -56,7 +56,7 @@ class SpeedBelow : public CoarseningCriterion {
 class CoordinationNumberAbove : public CoarseningCriterion {
  public:
   explicit CoordinationNumberAbove(const ModuleArgs& a) : threshold_(a.params.integer("threshold")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::coarsening).reads({"position", "h"});
     d.uses_neighbours();
   }
@@ -123,7 +123,7 @@ void nearest_neighbour_sets(const Simulation& sim, const std::vector<char>& elig
 class NeighbourStrategy : public CoarseningStrategy {
  public:
   explicit NeighbourStrategy(const ModuleArgs& a) : N_(merge_size(a)) {}
-  void declare(ModuleDeclaration& d) const override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     std::vector<std::vector<std::size_t>> sets;
     std::vector<char> used(eligible.size(), 0);
@@ -142,7 +142,7 @@ class NeighbourStrategy : public CoarseningStrategy {
 class FamilyStrategy : public CoarseningStrategy {
  public:
   explicit FamilyStrategy(const ModuleArgs& a) : N_(merge_size(a)) {}
-  void declare(ModuleDeclaration& d) const override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     const Particles& p = sim.particles;
     std::unordered_map<std::int64_t, std::vector<std::size_t>> families;
@@ -179,7 +179,7 @@ class AreaStrategy : public CoarseningStrategy {
   explicit AreaStrategy(const ModuleArgs& a)
       : N_(merge_size(a)), box_(a.params.real("box_size")), dynamic_(a.params.string("division") == "dynamic"),
         box_where_(a.params.where("box_size")) {}
-  void declare(ModuleDeclaration& d) const override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
 
   // Overlapping boxes are at most 2 sqrt(d) box_size max(h) apart; the neighbour list holds every
   // pair closer than support max(h). A larger box would link particles the list cannot see.

@@ -19,7 +19,7 @@ namespace {
 class CoordinationNumber : public RefinementCriterion {
  public:
   explicit CoordinationNumber(const ModuleArgs& a) : threshold_(a.params.integer("threshold")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement).reads({"position", "h"});
     d.uses_neighbours();
   }
@@ -40,7 +40,7 @@ class CoordinationNumber : public RefinementCriterion {
 class CoordinationNumberDrop : public RefinementCriterion {
  public:
   explicit CoordinationNumberDrop(const ModuleArgs& a) : fraction_(a.params.real("fraction")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement).reads({"position", "h"});
     d.uses_neighbours();
   }
@@ -68,7 +68,7 @@ class CoordinationNumberDrop : public RefinementCriterion {
 class VonMisesAbove : public RefinementCriterion {
  public:
   explicit VonMisesAbove(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({"von_mises"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::refinement).reads({"von_mises"}); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* vm = sim.particles.field("von_mises").data.data();
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
@@ -105,7 +105,7 @@ class FieldAbove : public RefinementCriterion {
       : field_(a.params.string("field"), a.dimension),
         threshold_(a.params.real("threshold")),
         per_level_(a.params.real("per_level")) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::refinement).reads({field_.field}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::refinement).reads({field_.field}); }
   void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/field_above"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* f = sim.particles.field(field_.field).data.data();
@@ -124,7 +124,7 @@ class GradientAbove : public RefinementCriterion {
  public:
   explicit GradientAbove(const ModuleArgs& a)
       : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement).reads({field_.field, "position", "mass", "density", "h"});
     d.uses_neighbours();
   }

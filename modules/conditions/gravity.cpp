@@ -13,7 +13,7 @@ class Gravity : public Module {
   explicit Gravity(const ModuleArgs& a)
       : g_(a.params.vector("acceleration")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::acceleration).writes({"acceleration"});
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, where_); }

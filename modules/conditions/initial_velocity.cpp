@@ -12,7 +12,7 @@ class InitialVelocity : public Module {
   explicit InitialVelocity(const ModuleArgs& a)
       : v_(a.params.vector_function("velocity")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
-  void declare(ModuleDeclaration& d) const override { d.initialises({"velocity"}); }
+  void declare(ModuleDeclaration& d) override { d.initialises({"velocity"}); }
 
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;

@@ -17,7 +17,7 @@ class ImposedMotion : public Module {
     if (a.params.has("velocity")) velocity_ = a.params.vector_function("velocity");
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.initialises({"imposed"});
     d.runs_at(Stage::predict).writes({"velocity", "acceleration"});
     d.runs_at(Stage::integration).writes({"velocity", "acceleration"});

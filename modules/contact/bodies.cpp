@@ -150,7 +150,7 @@ class MeshBody : public Module {
     if (motion_ == Motion::rigid) setup_rigid(p);
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::acceleration);
     if (motion_ != Motion::fixed) d.runs_at(Stage::predict);
     d.runs_at(Stage::integration);

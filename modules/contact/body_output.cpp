@@ -31,7 +31,7 @@ class BodyVtk : public Module {
         where_(a.params.where("bodies")),
         prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
 
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output); }
 
   void setup(Simulation& sim) override { dir_ = sim.output_directory(); }
 

@@ -47,7 +47,7 @@ class PenaltyMesh : public Module {
     stiffness_ = psi_ * (4 * R_ * R_ - 2 * (R_ - s_) * (R_ - s_)) / (R_ * s_ * (2 * R_ - s_));
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::contact).reads({"position", "velocity", "mass"}).writes({"acceleration"});
   }
 

@@ -82,7 +82,7 @@ class Box : public Module {
     }
   }
 
-  void declare(ModuleDeclaration& d) const override { d.initialises({"position", "mass", "h", "density"}); }
+  void declare(ModuleDeclaration& d) override { d.initialises({"position", "mass", "h", "density"}); }
 
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;

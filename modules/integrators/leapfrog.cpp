@@ -16,7 +16,7 @@ class Leapfrog : public Module {
   explicit Leapfrog(const ModuleArgs& a)
       : dt_(a.params.has("dt") ? a.params.real("dt") : std::numeric_limits<double>::infinity()) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::predict).reads({"velocity", "acceleration"}).writes({"position", "velocity"});
     d.runs_at(Stage::integration).reads({"acceleration"}).writes({"velocity"});
   }

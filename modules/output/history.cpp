@@ -23,7 +23,7 @@ class History : public Module {
     for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text));
   }
 
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::diagnostics); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::diagnostics); }
 
   void setup(Simulation& sim) override {
     for (auto& r : reductions_) resolve(r, sim.particles);

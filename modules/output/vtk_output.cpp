@@ -35,7 +35,7 @@ class VtkOutput : public Module {
         where_(a.params.where("fields")),
         prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
 
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output); }
 
   void setup(Simulation& sim) override {
     // Fields the user named must exist; defaults the scene lacks are skipped.

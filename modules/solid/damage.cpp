@@ -24,7 +24,7 @@ class Damage : public Module {
   explicit Damage(const ModuleArgs& a)
       : material_(MaterialConstants::from(a)), groups_(material_.groups), params_(a.material), label_(a.params.module) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.defines({"intact_stress", FieldKind::tensor, "deviatoric stress of the undamaged material, before eq. 16 (Pa)"});
     d.runs_at(Stage::equation_of_state).reads({"intact_stress", "damage"}).writes({"stress"});
     std::vector<std::string> reads = {"stress", "pressure", "von_mises", "plastic_strain", "damage"};

@@ -14,7 +14,7 @@ class EquationOfState : public Module {
  public:
   explicit EquationOfState(const ModuleArgs& a) : material_(MaterialConstants::from(a)), groups_(material_.groups) {}
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::equation_of_state).reads({"density"}).writes({"pressure", "sound_speed"});
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }

@@ -102,7 +102,7 @@ class JohnsonCook : public Module {
     tracks_temperature_ = heating_ || a.params.has("initial_temperature");
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.defines({"plastic_strain_rate", FieldKind::scalar, "equivalent plastic strain rate (1/s)"});
     std::vector<std::string> reads = {"velocity_gradient", "stress", "density", "sound_speed", "plastic_strain"};
     std::vector<std::string> writes = {"stress", "von_mises", "plastic_strain", "plastic_strain_rate", "sound_speed"};

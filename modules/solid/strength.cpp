@@ -23,7 +23,7 @@ class Strength : public Module {
     if (plastic) yield_ = a.params.real("yield_stress");
   }
 
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     std::vector<std::string> writes = {"stress", "von_mises"};
     if (plastic_) writes.push_back("plastic_strain");
     writes.push_back("sound_speed");

@@ -16,7 +16,7 @@ class LinearDamping : public Module {
       : c_(a.params.real("coefficient")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
   // Runs at the acceleration stage, after the framework has zeroed the acceleration.
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::acceleration).reads({"velocity"}).writes({"acceleration"});
   }
 

@@ -24,7 +24,7 @@ class Hook : public Module {
  public:
   inline static std::function<void(Stage, Simulation&)> hook;
   explicit Hook(const ModuleArgs& a) : stage_(a.params.string("stage")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     for (Stage s : kAllStages)
       if (stage_ == to_string(s)) d.runs_at(s).reads({"position"}).writes({"position"});
   }

@@ -7,7 +7,8 @@ foreach(p ${test_plugins})
 endforeach()
 
 adaptsph_test(framework_tests
-  SOURCES test_registry.cpp test_module_loader.cpp test_scheduler.cpp test_particles.cpp test_run.cpp)
+  SOURCES test_registry.cpp test_module_loader.cpp test_scheduler.cpp test_particles.cpp test_run.cpp
+          test_field_handles.cpp)
 target_compile_definitions(framework_tests PRIVATE ADAPTSPH_TEST_PLUGIN_DIR="${test_plugin_dir}")
 foreach(p ${test_plugins})
   add_dependencies(framework_tests test_plugin_${p})

@@ -24,7 +24,7 @@ Captured* g_capture = nullptr;
 class Probe : public Module {
  public:
   explicit Probe(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output).reads({"position", "velocity"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output).reads({"position", "velocity"}); }
   void setup(Simulation&) override { ++g_capture->setups; }
   void finish(Simulation& sim) override {
     g_capture->particles = sim.particles;

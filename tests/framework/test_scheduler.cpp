@@ -20,7 +20,7 @@ class Recorder : public Module {
  public:
   Recorder(std::string name, std::vector<std::string>& log, ModuleDeclaration decl)
       : name_(std::move(name)), log_(log), decl_(std::move(decl)) {}
-  void declare(ModuleDeclaration& d) const override { d = decl_; }
+  void declare(ModuleDeclaration& d) override { d = decl_; }
   void run(Stage s, Simulation&) override { log_.push_back(name_ + "@" + to_string(s)); }
 
  private:

@@ -21,7 +21,7 @@ Particles* g_capture = nullptr;
 class Probe : public Module {
  public:
   explicit Probe(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) const override { d.runs_at(Stage::output).reads({"position", "mass"}); }
+  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output).reads({"position", "mass"}); }
   void setup(Simulation& sim) override { *g_capture = sim.particles; }
 };
 
@@ -37,7 +37,7 @@ std::string deck(int dimension, const std::string& geometry, const std::string& 
 class GripMaker : public Module {
  public:
   explicit GripMaker(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) const override { d.initialises({"position", "mass", "h"}); }
+  void declare(ModuleDeclaration& d) override { d.initialises({"position", "mass", "h"}); }
   void setup(Simulation& sim) override {
     std::size_t i = sim.particles.append(1);
     sim.particles.group[i] = sim.particles.group_index("grips");

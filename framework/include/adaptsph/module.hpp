@@ -1,10 +1,12 @@
 #pragma once
 // The module interface. A module is called once per stage over the whole particle set, never
 // per particle pair through a virtual call.
+#include <adaptsph/field_handle.hpp>
 #include <adaptsph/particles.hpp>
 #include <adaptsph/schema.hpp>
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,19 +37,68 @@ inline constexpr Stage kAllStages[] = {
 ADAPTSPH_API const char* to_string(Stage s);
 
 /// What a module tells the scheduler about itself: when it runs and which fields it touches.
+/// Each field it names comes back as the handle the module then reaches the field through:
+///
+///   d.runs_at(Stage::equation_of_state);
+///   rho_ = d.reads<Scalar>("density");      // FieldReader<Scalar>: const values
+///   p_ = d.writes<Scalar>("pressure");      // FieldWriter<Scalar>: mutable values
+///
+/// The scheduler checks at start-up that every field read is provided and that each handle's
+/// kind is the field's (standard or defines()d).
 class ADAPTSPH_API ModuleDeclaration {
  public:
   struct StageUse {
     Stage stage;
     std::vector<std::string> reads, writes;
   };
+  /// A field a handle was asked for with a kind, for the start-up check.
+  struct TypedField {
+    std::string field;
+    FieldKind kind;
+    bool if_present = false;  ///< from reads_if_present: absent is fine, a wrong kind is not
+  };
 
-  /// Fields this module sets once at start-up (geometry, initial conditions).
-  ModuleDeclaration& initialises(std::vector<std::string> fields);
-  /// Starts the declaration of one stage; the reads/writes that follow belong to it.
+  /// Starts the declaration of one stage; the reads, writes and updates that follow belong to it.
   ModuleDeclaration& runs_at(Stage s);
+
+  /// A field read at this stage. Before any runs_at(): a field read only when another module
+  /// calls this one (a coarsening strategy, called by the coarsening driver).
+  template <class Kind>
+  FieldReader<Kind> reads(std::string field) {
+    use(field, kind_of<Kind>(), Use::read);
+    return FieldReader<Kind>(std::move(field), false);
+  }
+  /// A field written at this stage (and possibly read: the module reads what it writes).
+  template <class Kind>
+  FieldWriter<Kind> writes(std::string field) {
+    use(field, kind_of<Kind>(), Use::write);
+    return FieldWriter<Kind>(std::move(field));
+  }
+  /// A field read and written at this stage (the stress a strength model advances).
+  template <class Kind>
+  FieldWriter<Kind> updates(std::string field) {
+    use(field, kind_of<Kind>(), Use::read_write);
+    return FieldWriter<Kind>(std::move(field));
+  }
+  /// A field this module sets once at start-up (geometry, initial conditions).
+  template <class Kind>
+  FieldWriter<Kind> initialises(std::string field) {
+    use(field, kind_of<Kind>(), Use::initialise);
+    return FieldWriter<Kind>(std::move(field));
+  }
+  /// A field the module reads when some other module provides it and does without otherwise (the
+  /// temperature, when the strength model tracks it): it is neither required nor allocated, and
+  /// the handle gives nullptr where it is absent.
+  template <class Kind>
+  FieldReader<Kind> reads_if_present(std::string field) {
+    if (auto k = kind_of<Kind>()) typed_.push_back({field, *k, true});
+    return FieldReader<Kind>(std::move(field), true);
+  }
+
+  ModuleDeclaration& initialises(std::vector<std::string> fields);
   ModuleDeclaration& reads(std::vector<std::string> fields);
   ModuleDeclaration& writes(std::vector<std::string> fields);
+
   /// A field outside the standard catalogue that this module introduces.
   ModuleDeclaration& defines(FieldSpec spec);
   /// This module loops over neighbour pairs: the deck needs a [Kernel], and the neighbour
@@ -57,12 +108,19 @@ class ADAPTSPH_API ModuleDeclaration {
 
   const std::vector<StageUse>& stages() const { return stages_; }
   const std::vector<std::string>& initialised() const { return initialised_; }
+  /// Fields read outside the module's own stages (reads() before runs_at()).
+  const std::vector<std::string>& reads_when_called() const { return reads_when_called_; }
   const std::vector<FieldSpec>& defined() const { return defined_; }
+  const std::vector<TypedField>& typed_fields() const { return typed_; }
 
  private:
+  enum class Use { read, write, read_write, initialise };
+  void use(const std::string& field, std::optional<FieldKind> kind, Use how);
+
   std::vector<StageUse> stages_;
-  std::vector<std::string> initialised_;
+  std::vector<std::string> initialised_, reads_when_called_;
   std::vector<FieldSpec> defined_;
+  std::vector<TypedField> typed_;
   bool neighbours_ = false;
 };
 
@@ -80,8 +138,8 @@ struct ADAPTSPH_API ModuleArgs {
 class ADAPTSPH_API Module {
  public:
   virtual ~Module();
-  /// Stages and fields; called once before anything runs.
-  virtual void declare(ModuleDeclaration&) const {}
+  /// Stages and fields, keeping the field handles; called once before anything runs.
+  virtual void declare(ModuleDeclaration&) {}
   /// Called once after all fields exist, in the order geometry, conditions, then the rest.
   virtual void setup(Simulation&) {}
   /// Called at each stage the module declared, every step.

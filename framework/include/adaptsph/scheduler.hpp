@@ -18,7 +18,8 @@ class ADAPTSPH_API Scheduler {
   void add(Module& module, const ModuleDeclaration& declaration, std::string label);
 
   /// Every field read by a stage that no module writes or initialises, as errors naming the
-  /// stage, the module and the field. `always_present` are fields the framework provides.
+  /// stage, the module and the field; and every field handle whose kind is not the field's (or
+  /// whose field nothing defines). `always_present` are fields the framework provides.
   Diagnostics check_fields(const std::vector<std::string>& always_present) const;
   /// Every field some module reads, writes, initialises or defines, with its specification.
   std::vector<FieldSpec> fields() const;
