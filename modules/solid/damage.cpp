@@ -26,11 +26,18 @@ class Damage : public Module {
 
   void declare(ModuleDeclaration& d) override {
     d.defines({"intact_stress", FieldKind::tensor, "deviatoric stress of the undamaged material, before eq. 16 (Pa)"});
-    d.runs_at(Stage::equation_of_state).reads({"intact_stress", "damage"}).writes({"stress"});
-    std::vector<std::string> reads = {"stress", "pressure", "von_mises", "plastic_strain", "damage"};
-    std::vector<std::string> writes = {"damage", "intact_stress", "stress", "pressure", "von_mises"};
-    declare_growth(d, reads, writes);
-    d.runs_at(Stage::damage).reads(reads).writes(writes);
+    d.runs_at(Stage::equation_of_state);
+    restore_intact_ = d.reads<Tensor>("intact_stress");
+    restore_damage_ = d.reads<Scalar>("damage");
+    stress_ = d.writes<Tensor>("stress");
+    d.runs_at(Stage::damage);
+    stress_ = d.updates<Tensor>("stress");
+    pressure_ = d.updates<Scalar>("pressure");
+    von_mises_ = d.updates<Scalar>("von_mises");
+    plastic_strain_ = d.reads<Scalar>("plastic_strain");
+    damage_ = d.updates<Scalar>("damage");
+    intact_ = d.writes<Tensor>("intact_stress");
+    declare_growth(d);
   }
 
   // Every module exists by now, so the material's strength model is known.
@@ -56,20 +63,22 @@ class Damage : public Module {
   }
 
  protected:
-  /// Fields the damage law reads or writes beyond the common ones.
-  virtual void declare_growth(ModuleDeclaration&, std::vector<std::string>&, std::vector<std::string>&) const {}
+  /// Fields the damage law reads or writes at the damage stage beyond the common ones.
+  virtual void declare_growth(ModuleDeclaration&) {}
   /// Advances the 'damage' field of the selected particles over the step just taken.
   virtual void grow(Simulation& sim) = 0;
 
   MaterialConstants material_;
   GroupSelection groups_;
+  FieldWriter<Scalar> pressure_, von_mises_, damage_;
+  FieldReader<Scalar> plastic_strain_;
 
  private:
   void restore(Particles& p) {
-    const std::size_t n = p.size(), k = p.field("stress").components;
-    const double* D = p.field("damage").data.data();
-    const double* intact = p.field("intact_stress").data.data();
-    double* S = p.field("stress").data.data();
+    const std::size_t n = p.size(), k = static_cast<std::size_t>(stress_.components(p));
+    const double* D = restore_damage_.in(p);
+    const double* intact = restore_intact_.in(p);
+    double* S = stress_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i)
       if (D[i] > 0.0 && groups_.contains(p.group[i])) std::copy(intact + i * k, intact + (i + 1) * k, S + i * k);
@@ -77,12 +86,12 @@ class Damage : public Module {
 
   // eq. 16 on the deviator and on tension; compression is left whole.
   void apply(Particles& p) {
-    const std::size_t n = p.size(), k = p.field("stress").components;
-    const double* D = p.field("damage").data.data();
-    double* intact = p.field("intact_stress").data.data();
-    double* S = p.field("stress").data.data();
-    double* pr = p.field("pressure").data.data();
-    double* vm = p.field("von_mises").data.data();
+    const std::size_t n = p.size(), k = static_cast<std::size_t>(stress_.components(p));
+    const double* D = damage_.in(p);
+    double* intact = intact_.in(p);
+    double* S = stress_.in(p);
+    double* pr = pressure_.in(p);
+    double* vm = von_mises_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
@@ -98,6 +107,10 @@ class Damage : public Module {
 
   const Params* params_;
   std::string label_;
+  FieldWriter<Tensor> stress_, intact_;
+  // What restore() reads, at the equation-of-state stage.
+  FieldReader<Tensor> restore_intact_;
+  FieldReader<Scalar> restore_damage_;
 };
 
 // eq. 14 with the fracture strain of eq. 15:
@@ -122,31 +135,29 @@ class JohnsonCookDamage : public Damage {
   }
 
  private:
-  void declare_growth(ModuleDeclaration& d, std::vector<std::string>& reads,
-                      std::vector<std::string>& writes) const override {
+  void declare_growth(ModuleDeclaration& d) override {
     d.defines({"damage_plastic_strain", FieldKind::scalar, "equivalent plastic strain already counted in the damage (1)"});
-    reads.push_back("damage_plastic_strain");
-    writes.push_back("damage_plastic_strain");
+    seen_ = d.updates<Scalar>("damage_plastic_strain");
+    // There only when the strength model tracks temperature.
+    homologous_temperature_ = d.reads_if_present<Scalar>("homologous_temperature");
   }
   void setup(Simulation& sim) override {
     Damage::setup(sim);
     Particles& p = sim.particles;
-    // The homologous temperature is there only when the strength model tracks temperature.
-    has_temperature_ = p.has_field("homologous_temperature");
-    const double* ep = p.field("plastic_strain").data.data();
-    double* seen = p.field("damage_plastic_strain").data.data();
+    const double* ep = plastic_strain_.in(p);
+    double* seen = seen_.in(p);
     for (std::size_t i = 0; i < p.size(); ++i) seen[i] = ep[i];
   }
 
   void grow(Simulation& sim) override {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
-    const double* ep = p.field("plastic_strain").data.data();
-    const double* pr = p.field("pressure").data.data();
-    const double* vm = p.field("von_mises").data.data();
-    const double* Ts = has_temperature_ ? p.field("homologous_temperature").data.data() : nullptr;
-    double* seen = p.field("damage_plastic_strain").data.data();
-    double* D = p.field("damage").data.data();
+    const double* ep = plastic_strain_.in(p);
+    const double* pr = pressure_.in(p);
+    const double* vm = von_mises_.in(p);
+    const double* Ts = homologous_temperature_.in(p);
+    double* seen = seen_.in(p);
+    double* D = damage_.in(p);
     const double dt = sim.dt;
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
@@ -164,7 +175,8 @@ class JohnsonCookDamage : public Damage {
   }
 
   double d1_, d2_, d3_, d4_, d5_, reference_rate_;
-  bool has_temperature_ = false;
+  FieldWriter<Scalar> seen_;
+  FieldReader<Scalar> homologous_temperature_;
 };
 
 // A failure criterion: D jumps from 0 to 1 where the equivalent plastic strain reaches eps_F.
@@ -176,8 +188,8 @@ class MaxPlasticStrain : public Damage {
   void grow(Simulation& sim) override {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
-    const double* ep = p.field("plastic_strain").data.data();
-    double* D = p.field("damage").data.data();
+    const double* ep = plastic_strain_.in(p);
+    double* D = damage_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i)
       if (ep[i] >= fracture_strain_ && groups_.contains(p.group[i])) D[i] = 1.0;

@@ -15,15 +15,18 @@ class EquationOfState : public Module {
   explicit EquationOfState(const ModuleArgs& a) : material_(MaterialConstants::from(a)), groups_(material_.groups) {}
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::equation_of_state).reads({"density"}).writes({"pressure", "sound_speed"});
+    d.runs_at(Stage::equation_of_state);
+    density_ = d.reads<Scalar>("density");
+    pressure_ = d.writes<Scalar>("pressure");
+    sound_speed_ = d.writes<Scalar>("sound_speed");
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
   void run(Stage, Simulation& sim) override {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
-    const double* rho = p.field("density").data.data();
-    double* pr = p.field("pressure").data.data();
-    double* c = p.field("sound_speed").data.data();
+    const double* rho = density_.in(p);
+    double* pr = pressure_.in(p);
+    double* c = sound_speed_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
@@ -39,6 +42,8 @@ class EquationOfState : public Module {
 
  private:
   GroupSelection groups_;
+  FieldReader<Scalar> density_;
+  FieldWriter<Scalar> pressure_, sound_speed_;
 };
 
 // p = c^2 (rho - rho0), eq. 6.

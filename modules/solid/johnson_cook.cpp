@@ -104,23 +104,29 @@ class JohnsonCook : public Module {
 
   void declare(ModuleDeclaration& d) override {
     d.defines({"plastic_strain_rate", FieldKind::scalar, "equivalent plastic strain rate (1/s)"});
-    std::vector<std::string> reads = {"velocity_gradient", "stress", "density", "sound_speed", "plastic_strain"};
-    std::vector<std::string> writes = {"stress", "von_mises", "plastic_strain", "plastic_strain_rate", "sound_speed"};
-    if (tracks_temperature_) {
+    if (tracks_temperature_)
       d.defines({"homologous_temperature", FieldKind::scalar,
                  "homologous temperature T* = (T - T_room) / (T_melt - T_room) of eq. 13 (1)"});
-      reads.push_back("temperature");
-      writes.insert(writes.end(), {"temperature", "homologous_temperature"});
+    d.runs_at(Stage::strength);
+    velocity_gradient_ = d.reads<Tensor>("velocity_gradient");
+    stress_ = d.updates<Tensor>("stress");
+    density_ = d.reads<Scalar>("density");
+    sound_speed_ = d.updates<Scalar>("sound_speed");
+    plastic_strain_ = d.updates<Scalar>("plastic_strain");
+    von_mises_ = d.writes<Scalar>("von_mises");
+    plastic_strain_rate_ = d.writes<Scalar>("plastic_strain_rate");
+    if (tracks_temperature_) {
+      temperature_ = d.updates<Scalar>("temperature");
+      homologous_temperature_ = d.writes<Scalar>("homologous_temperature");
     }
-    d.runs_at(Stage::strength).reads(reads).writes(writes);
   }
 
   void setup(Simulation& sim) override {
     groups_.resolve(sim.particles, {});
     if (!tracks_temperature_) return;
     Particles& p = sim.particles;
-    double* T = p.field("temperature").data.data();
-    double* Ts = p.field("homologous_temperature").data.data();
+    double* T = temperature_.in(p);
+    double* Ts = homologous_temperature_.in(p);
     for (std::size_t i = 0; i < p.size(); ++i)
       if (groups_.contains(p.group[i])) {
         T[i] = initial_;
@@ -146,15 +152,15 @@ class JohnsonCook : public Module {
   void update(Simulation& sim) {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
-    const double* L = p.field("velocity_gradient").data.data();
-    double* S = p.field("stress").data.data();
-    double* vm = p.field("von_mises").data.data();
-    double* ep = p.field("plastic_strain").data.data();
-    double* rate = p.field("plastic_strain_rate").data.data();
-    const double* rho = p.field("density").data.data();
-    double* c = p.field("sound_speed").data.data();
-    double* T = tracks_temperature_ ? p.field("temperature").data.data() : nullptr;
-    double* Ts = tracks_temperature_ ? p.field("homologous_temperature").data.data() : nullptr;
+    const double* L = velocity_gradient_.in(p);
+    double* S = stress_.in(p);
+    double* vm = von_mises_.in(p);
+    double* ep = plastic_strain_.in(p);
+    double* rate = plastic_strain_rate_.in(p);
+    const double* rho = density_.in(p);
+    double* c = sound_speed_.in(p);
+    double* T = tracks_temperature_ ? temperature_.in(p) : nullptr;
+    double* Ts = tracks_temperature_ ? homologous_temperature_.in(p) : nullptr;
     const double dt = sim.dt, G = shear_;
     const double room_thermal = thermal_factor(room_);
 #pragma omp parallel for if (n >= kMinParallelLoop)
@@ -191,6 +197,11 @@ class JohnsonCook : public Module {
   StrengthRecord record_;
   bool heating_ = false, tracks_temperature_ = false;
   double specific_heat_ = 0.0, taylor_quinney_ = 0.0, shear_ = 0.0;
+  FieldReader<Tensor> velocity_gradient_;
+  FieldWriter<Tensor> stress_;
+  FieldReader<Scalar> density_;
+  FieldWriter<Scalar> sound_speed_, plastic_strain_, von_mises_, plastic_strain_rate_;
+  FieldWriter<Scalar> temperature_, homologous_temperature_;  // when it tracks temperature
 };
 
 }  // namespace

@@ -24,10 +24,13 @@ class Strength : public Module {
   }
 
   void declare(ModuleDeclaration& d) override {
-    std::vector<std::string> writes = {"stress", "von_mises"};
-    if (plastic_) writes.push_back("plastic_strain");
-    writes.push_back("sound_speed");
-    d.runs_at(Stage::strength).reads({"velocity_gradient", "stress", "density", "sound_speed"}).writes(writes);
+    d.runs_at(Stage::strength);
+    velocity_gradient_ = d.reads<Tensor>("velocity_gradient");
+    stress_ = d.updates<Tensor>("stress");
+    density_ = d.reads<Scalar>("density");
+    sound_speed_ = d.updates<Scalar>("sound_speed");
+    von_mises_ = d.writes<Scalar>("von_mises");
+    if (plastic_) plastic_strain_ = d.writes<Scalar>("plastic_strain");
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
 
@@ -43,12 +46,12 @@ class Strength : public Module {
   void update(Simulation& sim) {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
-    const double* L = p.field("velocity_gradient").data.data();
-    double* S = p.field("stress").data.data();
-    double* vm = p.field("von_mises").data.data();
-    double* ep = plastic_ ? p.field("plastic_strain").data.data() : nullptr;
-    const double* rho = p.field("density").data.data();
-    double* c = p.field("sound_speed").data.data();
+    const double* L = velocity_gradient_.in(p);
+    double* S = stress_.in(p);
+    double* vm = von_mises_.in(p);
+    double* ep = plastic_ ? plastic_strain_.in(p) : nullptr;
+    const double* rho = density_.in(p);
+    double* c = sound_speed_.in(p);
     const double dt = sim.dt, G = shear_;
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
@@ -72,6 +75,10 @@ class Strength : public Module {
   bool plastic_;
   StrengthRecord record_;  // lets a damage model of this material check it has plastic strain
   double shear_ = 0.0, yield_ = 0.0;
+  FieldReader<Tensor> velocity_gradient_;
+  FieldWriter<Tensor> stress_;
+  FieldReader<Scalar> density_;
+  FieldWriter<Scalar> sound_speed_, von_mises_, plastic_strain_;
 };
 
 class Elastic : public Strength {
