@@ -14,18 +14,19 @@ class Gravity : public Module {
       : g_(a.params.vector("acceleration")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::acceleration).writes({"acceleration"});
+    d.runs_at(Stage::acceleration);
+    acceleration_ = d.writes<Vector>("acceleration");
   }
   void setup(Simulation& sim) override { groups_.resolve(sim.particles, where_); }
   void run(Stage, Simulation& sim) override {
     Particles& p = sim.particles;
-    FieldArray& a = p.field("acceleration");
+    double* a = acceleration_.in(p);
     const int dim = p.dimension();
     const std::size_t n = p.size();
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
-      for (int d = 0; d < dim; ++d) a.at(i)[d] += g_[d];
+      for (int d = 0; d < dim; ++d) a[i * dim + d] += g_[d];
     }
   }
 
@@ -33,6 +34,7 @@ class Gravity : public Module {
   std::vector<double> g_;
   GroupSelection groups_;
   SourceLocation where_;
+  FieldWriter<Vector> acceleration_;
 };
 
 }  // namespace

@@ -12,17 +12,17 @@ class InitialVelocity : public Module {
   explicit InitialVelocity(const ModuleArgs& a)
       : v_(a.params.vector_function("velocity")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
-  void declare(ModuleDeclaration& d) override { d.initialises({"velocity"}); }
+  void declare(ModuleDeclaration& d) override { velocity_ = d.initialises<Vector>("velocity"); }
 
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;
     groups_.resolve(p, where_);
-    FieldArray& v = p.field("velocity");
+    double* v = velocity_.in(p);
     const int dim = p.dimension();
     for (std::size_t i = 0; i < p.size(); ++i) {  // serial: expressions are not thread-safe
       if (!groups_.contains(p.group[i])) continue;
       auto val = v_(p.point(i), sim.time);
-      for (int d = 0; d < dim; ++d) v.at(i)[d] = val[d];
+      for (int d = 0; d < dim; ++d) v[i * dim + d] = val[d];
     }
   }
 
@@ -30,6 +30,7 @@ class InitialVelocity : public Module {
   VectorExpression v_;
   GroupSelection groups_;
   SourceLocation where_;
+  FieldWriter<Vector> velocity_;
 };
 
 }  // namespace

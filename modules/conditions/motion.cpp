@@ -18,9 +18,15 @@ class ImposedMotion : public Module {
   }
 
   void declare(ModuleDeclaration& d) override {
-    d.initialises({"imposed"});
-    d.runs_at(Stage::predict).writes({"velocity", "acceleration"});
-    d.runs_at(Stage::integration).writes({"velocity", "acceleration"});
+    imposed_ = d.initialises<Scalar>("imposed");
+    for (Stage s : {Stage::predict, Stage::integration}) {
+      d.runs_at(s);
+      v_ = d.writes<Vector>("velocity");
+      a_ = d.writes<Vector>("acceleration");
+    }
+    // publish(), after the integration
+    x_ = d.reads<Vector>("position");
+    m_ = d.reads<Scalar>("mass");
   }
 
   void setup(Simulation& sim) override {
@@ -28,12 +34,14 @@ class ImposedMotion : public Module {
     if (selection_.size() == 0)
       throw InputError(SourceLocation{}, "[" + block_ + "] selects no particles; check 'groups' and 'region'");
     const Particles& p = sim.particles;
-    start_.assign(p.dimension(), 0.0);
+    const int dim = p.dimension();
+    const double* x = x_.in(p);
+    start_.assign(dim, 0.0);
     for (std::size_t i : selection_.indices(sim.particles))
-      for (int d = 0; d < p.dimension(); ++d) start_[d] += p.field("position").at(i)[d];
+      for (int d = 0; d < dim; ++d) start_[d] += x[i * dim + d];
     for (auto& s : start_) s /= static_cast<double>(selection_.size());
     // Adaptivity leaves these particles alone: their ids are what this condition follows.
-    double* imposed = sim.particles.field("imposed").data.data();
+    double* imposed = imposed_.in(sim.particles);
     for (std::size_t i : selection_.indices(sim.particles)) imposed[i] = 1.0;
     impose(sim, sim.time);
     publish(sim);
@@ -48,8 +56,8 @@ class ImposedMotion : public Module {
  private:
   void impose(Simulation& sim, double t) {
     Particles& p = sim.particles;
-    FieldArray& v = p.field("velocity");
-    FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
+    double* v = v_.in(p);
+    double* a = a_.in(p);
     const int dim = p.dimension();
     // A velocity that depends on t only (a grip) is evaluated once, not once per particle.
     bool uniform = std::none_of(velocity_.components.begin(), velocity_.components.end(),
@@ -59,8 +67,8 @@ class ImposedMotion : public Module {
     for (std::size_t i : selection_.indices(p)) {
       if (!uniform) vel = velocity_(p.point(i), t);
       for (int d = 0; d < dim; ++d) {
-        v.at(i)[d] = vel[d];
-        if (a) a->at(i)[d] = 0.0;
+        v[i * dim + d] = vel[d];
+        a[i * dim + d] = 0.0;
       }
     }
   }
@@ -72,14 +80,14 @@ class ImposedMotion : public Module {
     const int dim = p.dimension();
     const char* axis[] = {"x", "y", "z"};
     std::vector<double> force(dim, 0.0), centre(dim, 0.0);
-    const FieldArray& x = p.field("position");
-    const FieldArray* a = p.has_field("acceleration") ? &p.field("acceleration") : nullptr;
-    const double* m = p.field("mass").data.data();
+    const double* x = x_.in(p);
+    const double* a = a_.in(p);
+    const double* m = m_.in(p);
     const auto& idx = selection_.indices(p);
     for (std::size_t i : idx)
       for (int d = 0; d < dim; ++d) {
-        if (a) force[d] += m[i] * a->at(i)[d];
-        centre[d] += x.at(i)[d];
+        force[d] += m[i] * a[i * dim + d];
+        centre[d] += x[i * dim + d];
       }
     for (int d = 0; d < dim; ++d) {
       sim.monitors[block_ + "/force_" + axis[d]] = force[d];
@@ -91,6 +99,10 @@ class ImposedMotion : public Module {
   std::string block_;
   std::vector<double> start_;
   VectorExpression velocity_;
+  FieldWriter<Scalar> imposed_;
+  FieldWriter<Vector> v_, a_;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> m_;
 };
 
 }  // namespace

@@ -48,7 +48,11 @@ class PenaltyMesh : public Module {
   }
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::contact).reads({"position", "velocity", "mass"}).writes({"acceleration"});
+    d.runs_at(Stage::contact);
+    position_ = d.reads<Vector>("position");
+    velocity_ = d.reads<Vector>("velocity");
+    mass_ = d.reads<Scalar>("mass");
+    acceleration_ = d.writes<Vector>("acceleration");
   }
 
   void setup(Simulation& sim) override {
@@ -61,10 +65,10 @@ class PenaltyMesh : public Module {
     Particles& p = sim.particles;
     const std::size_t n = p.size();
     const int D = dim_;
-    const double* x = p.field("position").data.data();
-    const double* v = p.field("velocity").data.data();
-    const double* m = p.field("mass").data.data();
-    double* acc = p.field("acceleration").data.data();
+    const double* x = position_.in(p);
+    const double* v = velocity_.in(p);
+    const double* m = mass_.in(p);
+    double* acc = acceleration_.in(p);
     force_.resize(n);
     potential_.resize(n);
     dissipation_.resize(n);
@@ -139,7 +143,7 @@ class PenaltyMesh : public Module {
   double stable_time_step(const Simulation& sim) const override {
     const Particles& p = sim.particles;
     double m_min = std::numeric_limits<double>::infinity();
-    const double* m = p.field("mass").data.data();
+    const double* m = mass_.in(p);
     for (std::size_t i = 0; i < p.size(); ++i)
       if (groups_.contains(p.group[i])) m_min = std::min(m_min, m[i]);
     if (!std::isfinite(m_min)) return m_min;
@@ -214,6 +218,9 @@ class PenaltyMesh : public Module {
   std::vector<Vec3> force_;
   std::vector<double> potential_, dissipation_, nearest_;
   std::vector<int> count_;
+  FieldReader<Vector> position_, velocity_;
+  FieldReader<Scalar> mass_;
+  FieldWriter<Vector> acceleration_;
 };
 
 }  // namespace

@@ -82,7 +82,12 @@ class Box : public Module {
     }
   }
 
-  void declare(ModuleDeclaration& d) override { d.initialises({"position", "mass", "h", "density"}); }
+  void declare(ModuleDeclaration& d) override {
+    position_ = d.initialises<Vector>("position");
+    mass_ = d.initialises<Scalar>("mass");
+    h_ = d.initialises<Scalar>("h");
+    density_field_ = d.initialises<Scalar>("density");
+  }
 
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;
@@ -100,10 +105,11 @@ class Box : public Module {
 
     std::size_t first = p.append(static_cast<std::size_t>(kept_));
     int group = p.group_index(name_);
-    auto& x = p.field("position");
-    auto& m = p.field("mass").data;
-    auto& h = p.field("h").data;
-    auto& rho = p.field("density").data;
+    double* x = position_.in(p);
+    double* m = mass_.in(p);
+    double* h = h_.in(p);
+    double* rho = density_field_.in(p);
+    const std::size_t stride = static_cast<std::size_t>(p.dimension());
     double cell = 1.0;  // volume (area in 2D) per particle
     for (int d = 0; d < dim_; ++d) cell *= step_[d];
     const double mass = density_ * cell;
@@ -111,7 +117,7 @@ class Box : public Module {
     for (long long k = 0; k < total_; ++k) {
       if (!keep_.empty() && !keep_[static_cast<std::size_t>(k)]) continue;
       std::array<double, 3> q = position(k);
-      for (int d = 0; d < dim_; ++d) x.at(i)[d] = q[d];
+      for (int d = 0; d < dim_; ++d) x[i * stride + d] = q[d];
       m[i] = mass;
       h[i] = h_factor_ * spacing_;
       rho[i] = density_;
@@ -160,6 +166,8 @@ class Box : public Module {
   long long total_ = 0, kept_ = 0;
   std::optional<Expression> remove_;
   std::vector<char> keep_;  ///< per lattice site, when 'remove' is set
+  FieldWriter<Vector> position_;
+  FieldWriter<Scalar> mass_, h_, density_field_;
 };
 
 void register_geometry(Registrar& r) {

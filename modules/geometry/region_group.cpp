@@ -24,7 +24,7 @@ class RegionGroup : public Module {
       throw InputError(region_where_, "[" + path_ + "] 'region' is evaluated once, before the run; it cannot use t");
   }
 
-  void declare(ModuleDeclaration& d) override { d.initialises({"position"}); }
+  void declare(ModuleDeclaration& d) override { d.initialises<Vector>("position"); }  // read through Particles::point()
 
   void setup(Simulation& sim) override {
     Particles& p = sim.particles;

@@ -17,8 +17,13 @@ class Leapfrog : public Module {
       : dt_(a.params.has("dt") ? a.params.real("dt") : std::numeric_limits<double>::infinity()) {}
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::predict).reads({"velocity", "acceleration"}).writes({"position", "velocity"});
-    d.runs_at(Stage::integration).reads({"acceleration"}).writes({"velocity"});
+    d.runs_at(Stage::predict);
+    velocity_ = d.updates<Vector>("velocity");
+    acceleration_ = d.reads<Vector>("acceleration");
+    position_ = d.writes<Vector>("position");
+    d.runs_at(Stage::integration);
+    acceleration_ = d.reads<Vector>("acceleration");
+    velocity_ = d.writes<Vector>("velocity");
   }
 
   double stable_time_step(const Simulation&) const override { return dt_; }
@@ -26,9 +31,9 @@ class Leapfrog : public Module {
   void run(Stage stage, Simulation& sim) override {
     Particles& p = sim.particles;
     const std::size_t n = p.size() * p.dimension();
-    double* x = p.field("position").data.data();
-    double* v = p.field("velocity").data.data();
-    const double* a = p.field("acceleration").data.data();
+    double* x = position_.in(p);
+    double* v = velocity_.in(p);
+    const double* a = acceleration_.in(p);
     const double half = 0.5 * sim.dt;
     const double dt = sim.dt;
     if (stage == Stage::predict) {
@@ -45,6 +50,8 @@ class Leapfrog : public Module {
 
  private:
   double dt_;
+  FieldWriter<Vector> position_, velocity_;
+  FieldReader<Vector> acceleration_;
 };
 
 void register_integrators(Registrar& r) {

@@ -23,7 +23,15 @@ class History : public Module {
     for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text));
   }
 
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::diagnostics); }
+  // The reductions' fields are named by the deck and found by name at setup.
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::diagnostics);
+    position_ = d.reads<Vector>("position");
+    velocity_ = d.reads<Vector>("velocity");
+    mass_ = d.reads<Scalar>("mass");
+    internal_energy_ = d.reads_if_present<Scalar>("internal_energy");
+    von_mises_ = d.reads_if_present<Scalar>("von_mises");
+  }
 
   void setup(Simulation& sim) override {
     for (auto& r : reductions_) resolve(r, sim.particles);
@@ -52,11 +60,11 @@ class History : public Module {
   void write(Simulation& sim) {
     const Particles& p = sim.particles;
     const int D = p.dimension();
-    const double* x = p.field("position").data.data();
-    const double* v = p.field("velocity").data.data();
-    const double* m = p.field("mass").data.data();
-    const double* e = p.has_field("internal_energy") ? p.field("internal_energy").data.data() : nullptr;
-    const double* vm = p.has_field("von_mises") ? p.field("von_mises").data.data() : nullptr;
+    const double* x = position_.in(p);
+    const double* v = velocity_.in(p);
+    const double* m = mass_.in(p);
+    const double* e = internal_energy_.in(p);
+    const double* vm = von_mises_.in(p);
     double mass = 0, kinetic = 0, internal = 0, mises = 0;
     double mom[3] = {0, 0, 0}, ang[3] = {0, 0, 0};
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -123,6 +131,8 @@ class History : public Module {
     last_step_ = sim.step;
   }
 
+  FieldReader<Vector> position_, velocity_;
+  FieldReader<Scalar> mass_, internal_energy_, von_mises_;
   double interval_;
   long long every_;
   std::string file_;
