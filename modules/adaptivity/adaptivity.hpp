@@ -7,8 +7,9 @@
 
 namespace adaptsph::adaptivity {
 
-/// Each particle's coordination number: its neighbours inside its support, |x_i - x_j| < support h_i.
-std::vector<int> coordination_numbers(const Simulation& sim);
+/// Each particle's coordination number: its neighbours inside its support, |x_i - x_j| < support h_i,
+/// from the positions `x` and smoothing lengths `h` of sim.particles.
+std::vector<int> coordination_numbers(const Simulation& sim, const double* x, const double* h);
 
 /// A criterion that marks the particles inside a region, an expression of x, y, z and t that is
 /// nonzero inside; the same for refinement and coarsening.
@@ -16,7 +17,10 @@ template <class Criterion, Stage stage>
 class RegionCriterion : public Criterion {
  public:
   explicit RegionCriterion(const ModuleArgs& a) : region_(a.params.function("region")) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(stage).reads({"position"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(stage);
+    d.reads<Vector>("position");  // through Particles::point()
+  }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (region_(sim.particles.point(i), sim.time) != 0.0) wants[i] = 1;

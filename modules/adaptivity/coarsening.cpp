@@ -21,24 +21,31 @@ namespace {
 class VonMisesBelow : public CoarseningCriterion {
  public:
   explicit VonMisesBelow(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::coarsening).reads({"von_mises"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::coarsening);
+    von_mises_ = d.reads<Scalar>("von_mises");
+  }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const double* vm = sim.particles.field("von_mises").data.data();
+    const double* vm = von_mises_.in(sim.particles);
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (vm[i] < threshold_) wants[i] = 1;
   }
 
  private:
   double threshold_;
+  FieldReader<Scalar> von_mises_;
 };
 
 class SpeedBelow : public CoarseningCriterion {
  public:
   explicit SpeedBelow(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::coarsening).reads({"velocity"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::coarsening);
+    velocity_ = d.reads<Vector>("velocity");
+  }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
-    const double* v = p.field("velocity").data.data();
+    const double* v = velocity_.in(p);
     const int dim = p.dimension();
     for (std::size_t i = 0; i < p.size(); ++i) {
       double s2 = 0.0;
@@ -49,6 +56,7 @@ class SpeedBelow : public CoarseningCriterion {
 
  private:
   double threshold_;
+  FieldReader<Vector> velocity_;
 };
 
 // More neighbours inside the support than `threshold`: the region is densely covered (refined
@@ -57,17 +65,21 @@ class CoordinationNumberAbove : public CoarseningCriterion {
  public:
   explicit CoordinationNumberAbove(const ModuleArgs& a) : threshold_(a.params.integer("threshold")) {}
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::coarsening).reads({"position", "h"});
+    d.runs_at(Stage::coarsening);
+    x_ = d.reads<Vector>("position");
+    h_ = d.reads<Scalar>("h");
     d.uses_neighbours();
   }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const std::vector<int> count = coordination_numbers(sim);
+    const std::vector<int> count = coordination_numbers(sim, x_.in(sim.particles), h_.in(sim.particles));
     for (std::size_t i = 0; i < count.size(); ++i)
       if (count[i] > threshold_) wants[i] = 1;
   }
 
  private:
   long long threshold_;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> h_;
 };
 
 // ---- strategies ----
@@ -77,9 +89,7 @@ std::size_t merge_size(const ModuleArgs& a) {
                                              : (a.dimension == 2 ? 4 : 8);
 }
 
-double distance2(const Particles& p, std::size_t i, std::size_t j) {
-  const int dim = p.dimension();
-  const double* x = p.field("position").data.data();
+double distance2(const double* x, int dim, std::size_t i, std::size_t j) {
   double r2 = 0.0;
   for (int d = 0; d < dim; ++d) r2 += (x[i * dim + d] - x[j * dim + d]) * (x[i * dim + d] - x[j * dim + d]);
   return r2;
@@ -87,11 +97,12 @@ double distance2(const Particles& p, std::size_t i, std::size_t j) {
 
 // Greedy, in index order: each free marked particle takes its nearest free marked neighbours of
 // its own group up to N - 1 (those of its own family first when `same_origin_first`). `used`
-// marks the particles already in a set.
-void nearest_neighbour_sets(const Simulation& sim, const std::vector<char>& eligible, std::size_t N,
+// marks the particles already in a set; `x` are the positions.
+void nearest_neighbour_sets(const Simulation& sim, const double* x, const std::vector<char>& eligible, std::size_t N,
                             bool same_origin_first, std::vector<char>& used,
                             std::vector<std::vector<std::size_t>>& sets) {
   const Particles& p = sim.particles;
+  const int dim = p.dimension();
   // (foreign family, distance^2, index): a foreign family sorts after every member of the own
   // one, and by distance among themselves.
   struct Candidate {
@@ -108,7 +119,7 @@ void nearest_neighbour_sets(const Simulation& sim, const std::vector<char>& elig
     candidates.clear();
     for (std::uint32_t j : sim.neighbours.of(i)) {
       if (!eligible[j] || used[j] || p.group[j] != p.group[i]) continue;
-      candidates.push_back({same_origin_first && p.origin[j] != p.origin[i], distance2(p, i, j), j});
+      candidates.push_back({same_origin_first && p.origin[j] != p.origin[i], distance2(x, dim, i, j), j});
     }
     if (candidates.empty()) continue;
     const std::size_t take = std::min(N - 1, candidates.size());
@@ -123,16 +134,20 @@ void nearest_neighbour_sets(const Simulation& sim, const std::vector<char>& elig
 class NeighbourStrategy : public CoarseningStrategy {
  public:
   explicit NeighbourStrategy(const ModuleArgs& a) : N_(merge_size(a)) {}
-  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override {
+    d.uses_neighbours();
+    x_ = d.reads<Vector>("position");  // in group(), which the coarsening driver calls
+  }
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     std::vector<std::vector<std::size_t>> sets;
     std::vector<char> used(eligible.size(), 0);
-    nearest_neighbour_sets(sim, eligible, N_, false, used, sets);
+    nearest_neighbour_sets(sim, x_.in(sim.particles), eligible, N_, false, used, sets);
     return sets;
   }
 
  private:
   std::size_t N_;
+  FieldReader<Vector> x_;
 };
 
 // Whole families first (every child of one parent present and marked: merging them gives the
@@ -142,7 +157,10 @@ class NeighbourStrategy : public CoarseningStrategy {
 class FamilyStrategy : public CoarseningStrategy {
  public:
   explicit FamilyStrategy(const ModuleArgs& a) : N_(merge_size(a)) {}
-  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override {
+    d.uses_neighbours();
+    x_ = d.reads<Vector>("position");  // in group(), which the coarsening driver calls
+  }
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     const Particles& p = sim.particles;
     std::unordered_map<std::int64_t, std::vector<std::size_t>> families;
@@ -163,12 +181,13 @@ class FamilyStrategy : public CoarseningStrategy {
     }
     // Hash order is not reproducible; index order is.
     std::sort(sets.begin(), sets.end());
-    nearest_neighbour_sets(sim, eligible, N_, true, used, sets);
+    nearest_neighbour_sets(sim, x_.in(p), eligible, N_, true, used, sets);
     return sets;
   }
 
  private:
   std::size_t N_;
+  FieldReader<Vector> x_;
 };
 
 // Boxes of half-width box_size h around the marked particles; overlapping boxes link their
@@ -179,7 +198,12 @@ class AreaStrategy : public CoarseningStrategy {
   explicit AreaStrategy(const ModuleArgs& a)
       : N_(merge_size(a)), box_(a.params.real("box_size")), dynamic_(a.params.string("division") == "dynamic"),
         box_where_(a.params.where("box_size")) {}
-  void declare(ModuleDeclaration& d) override { d.uses_neighbours(); }
+  void declare(ModuleDeclaration& d) override {
+    d.uses_neighbours();
+    // in group(), which the coarsening driver calls
+    x_ = d.reads<Vector>("position");
+    h_ = d.reads<Scalar>("h");
+  }
 
   // Overlapping boxes are at most 2 sqrt(d) box_size max(h) apart; the neighbour list holds every
   // pair closer than support max(h). A larger box would link particles the list cannot see.
@@ -195,8 +219,8 @@ class AreaStrategy : public CoarseningStrategy {
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();
-    const double* x = p.field("position").data.data();
-    const double* h = p.field("h").data.data();
+    const double* x = x_.in(p);
+    const double* h = h_.in(p);
     // Union-find over the marked particles of one group whose boxes overlap (setup checked that
     // such pairs are in the neighbour list).
     std::vector<std::size_t> parent(p.size());
@@ -222,23 +246,22 @@ class AreaStrategy : public CoarseningStrategy {
       if (members.size() < 2) continue;
       const std::size_t pieces = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(static_cast<double>(members.size()) / static_cast<double>(N_))));
       if (dynamic_)
-        bisect(p, members, pieces, sets);
+        bisect(p, x, members, pieces, sets);
       else
-        grid(p, members, pieces, sets);
+        grid(p, x, members, pieces, sets);
     }
     return sets;
   }
 
  private:
   // Equal particle counts: split along the longest extent so each side gets its share of pieces.
-  void bisect(const Particles& p, std::vector<std::size_t> members, std::size_t pieces,
+  void bisect(const Particles& p, const double* x, std::vector<std::size_t> members, std::size_t pieces,
               std::vector<std::vector<std::size_t>>& sets) const {
     if (pieces <= 1 || members.size() < 4) {
       if (members.size() >= 2) sets.push_back(std::move(members));
       return;
     }
-    const int axis = longest_axis(p, members);
-    const double* x = p.field("position").data.data();
+    const int axis = longest_axis(p, x, members);
     const int dim = p.dimension();
     const std::size_t left_pieces = pieces / 2;
     const std::size_t cut = members.size() * left_pieces / pieces;
@@ -246,17 +269,16 @@ class AreaStrategy : public CoarseningStrategy {
                      [&](std::size_t a, std::size_t b) { return x[a * dim + axis] < x[b * dim + axis]; });
     std::vector<std::size_t> right(members.begin() + static_cast<std::ptrdiff_t>(cut), members.end());
     members.resize(cut);
-    bisect(p, std::move(members), left_pieces, sets);
-    bisect(p, std::move(right), pieces - left_pieces, sets);
+    bisect(p, x, std::move(members), left_pieces, sets);
+    bisect(p, x, std::move(right), pieces - left_pieces, sets);
   }
 
   // Equal sizes: a grid over the cuboid with cells as near to cubes as the piece count allows.
-  void grid(const Particles& p, const std::vector<std::size_t>& members, std::size_t pieces,
+  void grid(const Particles& p, const double* x, const std::vector<std::size_t>& members, std::size_t pieces,
             std::vector<std::vector<std::size_t>>& sets) const {
     const int dim = p.dimension();
-    const double* x = p.field("position").data.data();
     double lo[3], hi[3];
-    bounds(p, members, lo, hi);
+    bounds(p, x, members, lo, hi);
     double volume = 1.0;
     int active = 0;
     for (int d = 0; d < dim; ++d)
@@ -281,9 +303,9 @@ class AreaStrategy : public CoarseningStrategy {
       if (c.size() >= 2) sets.push_back(std::move(c));
   }
 
-  static void bounds(const Particles& p, const std::vector<std::size_t>& members, double lo[3], double hi[3]) {
+  static void bounds(const Particles& p, const double* x, const std::vector<std::size_t>& members, double lo[3],
+                     double hi[3]) {
     const int dim = p.dimension();
-    const double* x = p.field("position").data.data();
     for (int d = 0; d < 3; ++d) {
       lo[d] = 0.0;
       hi[d] = 0.0;
@@ -296,9 +318,9 @@ class AreaStrategy : public CoarseningStrategy {
       }
     }
   }
-  static int longest_axis(const Particles& p, const std::vector<std::size_t>& members) {
+  static int longest_axis(const Particles& p, const double* x, const std::vector<std::size_t>& members) {
     double lo[3], hi[3];
-    bounds(p, members, lo, hi);
+    bounds(p, x, members, lo, hi);
     int axis = 0;
     for (int d = 1; d < p.dimension(); ++d)
       if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
@@ -309,6 +331,8 @@ class AreaStrategy : public CoarseningStrategy {
   double box_;
   bool dynamic_;
   SourceLocation box_where_;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> h_;
 };
 
 void add_merge_size(Schema& s) {

@@ -20,17 +20,21 @@ class CoordinationNumber : public RefinementCriterion {
  public:
   explicit CoordinationNumber(const ModuleArgs& a) : threshold_(a.params.integer("threshold")) {}
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::refinement).reads({"position", "h"});
+    d.runs_at(Stage::refinement);
+    x_ = d.reads<Vector>("position");
+    h_ = d.reads<Scalar>("h");
     d.uses_neighbours();
   }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const std::vector<int> count = coordination_numbers(sim);
+    const std::vector<int> count = coordination_numbers(sim, x_.in(sim.particles), h_.in(sim.particles));
     for (std::size_t i = 0; i < count.size(); ++i)
       if (count[i] < threshold_) wants[i] = 1;
   }
 
  private:
   long long threshold_;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> h_;
 };
 
 // Fewer neighbours than a fraction of the particle's own reference count, the count it had when the
@@ -41,11 +45,13 @@ class CoordinationNumberDrop : public RefinementCriterion {
  public:
   explicit CoordinationNumberDrop(const ModuleArgs& a) : fraction_(a.params.real("fraction")) {}
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::refinement).reads({"position", "h"});
+    d.runs_at(Stage::refinement);
+    x_ = d.reads<Vector>("position");
+    h_ = d.reads<Scalar>("h");
     d.uses_neighbours();
   }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const std::vector<int> count = coordination_numbers(sim);
+    const std::vector<int> count = coordination_numbers(sim, x_.in(sim.particles), h_.in(sim.particles));
     const auto& id = sim.particles.id;
     for (std::size_t i = 0; i < count.size(); ++i) {
       auto [it, first_seen] = reference_.try_emplace(id[i], count[i]);
@@ -63,20 +69,26 @@ class CoordinationNumberDrop : public RefinementCriterion {
  private:
   double fraction_;
   mutable std::unordered_map<std::int64_t, int> reference_;  // keyed by particle id
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> h_;
 };
 
 class VonMisesAbove : public RefinementCriterion {
  public:
   explicit VonMisesAbove(const ModuleArgs& a) : threshold_(a.params.real("threshold")) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::refinement).reads({"von_mises"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::refinement);
+    von_mises_ = d.reads<Scalar>("von_mises");
+  }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const double* vm = sim.particles.field("von_mises").data.data();
+    const double* vm = von_mises_.in(sim.particles);
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (vm[i] > threshold_) wants[i] = 1;
   }
 
  private:
   double threshold_;
+  FieldReader<Scalar> von_mises_;
 };
 
 // The field or component a criterion reads: its field is known from the name for the declaration,
@@ -84,8 +96,10 @@ class VonMisesAbove : public RefinementCriterion {
 struct CriterionField {
   std::string name, field;
   FieldComponent resolved;
+  FieldReader<AnyKind> values;  ///< the whole field, whatever its kind
 
   CriterionField(const std::string& n, int dimension) : name(n), field(component_field(n, dimension)) {}
+  void declare(ModuleDeclaration& d) { values = d.reads<AnyKind>(field); }
   void resolve(const Simulation& sim, const std::string& module) {
     try {
       resolved = find_component(sim.particles, name);
@@ -93,7 +107,7 @@ struct CriterionField {
       throw InputError(SourceLocation{}, module + ": " + e.what());
     }
   }
-  int stride(const Simulation& sim) const { return sim.particles.field(resolved.field).components; }
+  int stride(const Simulation& sim) const { return values.components(sim.particles); }
 };
 
 // A field above a threshold: the plastic strain where the material flows, the temperature. The
@@ -105,10 +119,13 @@ class FieldAbove : public RefinementCriterion {
       : field_(a.params.string("field"), a.dimension),
         threshold_(a.params.real("threshold")),
         per_level_(a.params.real("per_level")) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::refinement).reads({field_.field}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::refinement);
+    field_.declare(d);
+  }
   void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/field_above"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    const double* f = sim.particles.field(field_.field).data.data();
+    const double* f = field_.values.in(sim.particles);
     const int stride = field_.stride(sim), offset = field_.resolved.component;
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
       if (f[i * stride + offset] > threshold_ * std::pow(per_level_, sim.particles.level[i])) wants[i] = 1;
@@ -125,32 +142,37 @@ class GradientAbove : public RefinementCriterion {
   explicit GradientAbove(const ModuleArgs& a)
       : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::refinement).reads({field_.field, "position", "mass", "density", "h"});
+    d.runs_at(Stage::refinement);
+    field_.declare(d);
+    x_ = d.reads<Vector>("position");
+    m_ = d.reads<Scalar>("mass");
+    rho_ = d.reads<Scalar>("density");
+    h_ = d.reads<Scalar>("h");
     d.uses_neighbours();
   }
   void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/gradient"); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();
-    const FieldArray& f = p.field(field_.field);
+    const double* f = field_.values.in(p);
     const int stride = field_.stride(sim), offset = field_.resolved.component;
-    const double* x = p.field("position").data.data();
-    const double* m = p.field("mass").data.data();
-    const double* rho = p.field("density").data.data();
-    const double* h = p.field("h").data.data();
+    const double* x = x_.in(p);
+    const double* m = m_.in(p);
+    const double* rho = rho_.in(p);
+    const double* h = h_.in(p);
     const Kernel& kernel = *sim.kernel();
     const std::size_t n = p.size();
 #pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       double g[3] = {0.0, 0.0, 0.0};
-      const double fi = f.data[i * stride + offset];
+      const double fi = f[i * stride + offset];
       for (std::uint32_t j : sim.neighbours.of(i)) {
         double dx[3] = {0.0, 0.0, 0.0}, r2 = 0.0;
         for (int d = 0; d < dim; ++d) {
           dx[d] = x[i * dim + d] - x[j * dim + d];
           r2 += dx[d] * dx[d];
         }
-        const double factor = m[j] / rho[j] * (f.data[j * stride + offset] - fi) * kernel.gradient_over_r(std::sqrt(r2), h[i]);
+        const double factor = m[j] / rho[j] * (f[j * stride + offset] - fi) * kernel.gradient_over_r(std::sqrt(r2), h[i]);
         for (int d = 0; d < dim; ++d) g[d] += factor * dx[d];
       }
       if (g[0] * g[0] + g[1] * g[1] + g[2] * g[2] > threshold_ * threshold_) wants[i] = 1;
@@ -160,15 +182,15 @@ class GradientAbove : public RefinementCriterion {
  private:
   CriterionField field_;
   double threshold_;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> m_, rho_, h_;
 };
 
 }  // namespace
 
-std::vector<int> coordination_numbers(const Simulation& sim) {
+std::vector<int> coordination_numbers(const Simulation& sim, const double* x, const double* h) {
   const Particles& p = sim.particles;
   const int dim = p.dimension();
-  const double* x = p.field("position").data.data();
-  const double* h = p.field("h").data.data();
   const double support = sim.kernel()->support();
   const std::size_t n = p.size();
   std::vector<int> count(n, 0);

@@ -38,8 +38,11 @@ const KernelModule& kernel_module(int dimension) {
 }
 
 ModulePtr strategy(const std::string& name, int dimension, Params params = {}) {
-  return registry().create(*registry().find("coarsening_strategy", name),
-                           ModuleArgs{params, "Coarsening/Strategy", "Strategy", dimension});
+  ModulePtr m = registry().create(*registry().find("coarsening_strategy", name),
+                                  ModuleArgs{params, "Coarsening/Strategy", "Strategy", dimension});
+  ModuleDeclaration d;
+  m->declare(d);  // as Plan::build does: the module gets its field handles here
+  return m;
 }
 
 SplitPattern cubical(int dim) {
