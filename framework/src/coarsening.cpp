@@ -277,9 +277,13 @@ class Coarsening : public Module {
   }
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::coarsening)
-        .reads({"position", "velocity", "mass", "h"})
-        .writes({"position", "velocity", "mass", "h", "refined_at_step"});
+    d.runs_at(Stage::coarsening);
+    // merge_particles() reaches these, and every other field, by name.
+    for (const char* f : {"position", "velocity"}) d.updates<Vector>(f);
+    for (const char* f : {"mass", "h"}) d.updates<Scalar>(f);
+    refined_at_ = d.writes<Scalar>("refined_at_step");
+    imposed_ = d.reads_if_present<Scalar>("imposed");
+    damage_ = d.reads_if_present<Scalar>("damage");
   }
 
   void setup(Simulation& sim) override {
@@ -303,9 +307,9 @@ class Coarsening : public Module {
       c->evaluate(sim, wants);
       for (std::size_t i = 0; i < n; ++i) eligible[i] = all_ ? (eligible[i] && wants[i]) : (eligible[i] || wants[i]);
     }
-    const double* imposed = p.has_field("imposed") ? p.field("imposed").data.data() : nullptr;
-    const double* refined_at = p.has_field("refined_at_step") ? p.field("refined_at_step").data.data() : nullptr;
-    const double* damage = p.has_field("damage") ? p.field("damage").data.data() : nullptr;
+    const double* imposed = imposed_.in(p);
+    const double* refined_at = refined_at_.in(p);
+    const double* damage = damage_.in(p);
     for (std::size_t i = 0; i < n; ++i) {
       if (!eligible[i]) continue;
       // Made by refinement at any level (children of merged particles are level 0): origin is the parent.
@@ -378,6 +382,8 @@ class Coarsening : public Module {
   double max_damage_ = 0.0;
   MergeOptions options_;
   MergeReport totals_;
+  FieldWriter<Scalar> refined_at_;
+  FieldReader<Scalar> imposed_, damage_;
 };
 
 }  // namespace

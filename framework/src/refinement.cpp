@@ -139,9 +139,14 @@ class Refinement : public Module {
   }
 
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::refinement)
-        .reads({"position", "velocity", "mass", "h"})
-        .writes({"position", "velocity", "mass", "h", "refined_at_step"});
+    d.runs_at(Stage::refinement);
+    // split_particles() reaches these, and every other field, by name.
+    d.updates<Vector>("position");
+    velocity_ = d.updates<Vector>("velocity");
+    mass_ = d.updates<Scalar>("mass");
+    h_ = d.updates<Scalar>("h");
+    d.writes<Scalar>("refined_at_step");
+    imposed_ = d.reads_if_present<Scalar>("imposed");
   }
 
   void setup(Simulation& sim) override {
@@ -165,9 +170,9 @@ class Refinement : public Module {
       c->evaluate(sim, wants);
       for (std::size_t i = 0; i < n; ++i) combined[i] = all_ ? (combined[i] && wants[i]) : (combined[i] || wants[i]);
     }
-    const double* m = p.field("mass").data.data();
-    const double* h = p.field("h").data.data();
-    const double* imposed = p.has_field("imposed") ? p.field("imposed").data.data() : nullptr;
+    const double* m = mass_.in(p);
+    const double* h = h_.in(p);
+    const double* imposed = imposed_.in(p);
     const double min_lambda = *std::min_element(pattern_->lambda.begin(), pattern_->lambda.end());
     std::vector<std::size_t> parents;
     for (std::size_t i = 0; i < n; ++i) {
@@ -185,10 +190,10 @@ class Refinement : public Module {
   }
 
  private:
-  static double kinetic_energy(const Particles& p, const std::vector<std::size_t>& which) {
+  double kinetic_energy(const Particles& p, const std::vector<std::size_t>& which) const {
     const int dim = p.dimension();
-    const double* v = p.field("velocity").data.data();
-    const double* m = p.field("mass").data.data();
+    const double* v = velocity_.in(p);
+    const double* m = mass_.in(p);
     double e = 0.0;
     for (std::size_t i : which)
       for (int c = 0; c < dim; ++c) e += 0.5 * m[i] * v[i * dim + c] * v[i * dim + c];
@@ -213,6 +218,9 @@ class Refinement : public Module {
   SplitOptions options_;
   std::size_t total_children_ = 0;
   double kinetic_energy_change_ = 0.0;
+  FieldWriter<Vector> velocity_;
+  FieldWriter<Scalar> mass_, h_;
+  FieldReader<Scalar> imposed_;
 };
 
 }  // namespace

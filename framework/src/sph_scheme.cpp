@@ -66,22 +66,22 @@ namespace {
 class NeighbourSearch : public Module {
  public:
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::neighbour_search).reads({"position", "h"});
+    d.runs_at(Stage::neighbour_search);
+    x_ = d.reads<Vector>("position");
+    h_ = d.reads<Scalar>("h");
   }
   void run(Stage, Simulation& sim) override {
     sim.neighbours.update(sim.particles);
-    if (!checked_) check_counts(sim);
+    if (!checked_) check_counts(sim, x_.in(sim.particles), h_.in(sim.particles));
     checked_ = true;
   }
 
  private:
   // A smoothing length too small for the spacing leaves the SPH sums with almost no terms; that is
   // a deck mistake, reported before the first step.
-  static void check_counts(const Simulation& sim) {
+  static void check_counts(const Simulation& sim, const double* x, const double* h) {
     const Particles& p = sim.particles;
     const int D = p.dimension();
-    const double* x = p.field("position").data.data();
-    const double* h = p.field("h").data.data();
     const double support = sim.kernel()->support();
     std::vector<std::size_t> counts(p.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -101,6 +101,8 @@ class NeighbourSearch : public Module {
                        {"increase 'smoothing_length_factor' of the geometry (1.2 to 1.5 is usual)"});
   }
   bool checked_ = false;
+  FieldReader<Vector> x_;
+  FieldReader<Scalar> h_;
 };
 
 // ---- continuity (eq. 4) and velocity gradient ----
@@ -114,13 +116,18 @@ class Continuity : public Module {
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
-    std::vector<std::string> writes = {"density", "density_rate", "velocity_gradient"};
-    if (share_) {
+    if (share_)
       d.defines({"kernel_correction", FieldKind::tensor,
                  "Bonet-Lok correction M^-T of the kernel gradient (identity where M is near-singular)"});
-      writes.push_back("kernel_correction");
-    }
-    d.runs_at(Stage::density).reads({"position", "velocity", "mass", "h", "density"}).writes(writes);
+    d.runs_at(Stage::density);
+    x_ = d.reads<Vector>("position");
+    v_ = d.reads<Vector>("velocity");
+    m_ = d.reads<Scalar>("mass");
+    h_ = d.reads<Scalar>("h");
+    rho_ = d.updates<Scalar>("density");
+    rate_ = d.writes<Scalar>("density_rate");
+    grad_ = d.writes<Tensor>("velocity_gradient");
+    if (share_) correction_ = d.writes<Tensor>("kernel_correction");
   }
 
   void setup(Simulation& sim) override {
@@ -164,14 +171,14 @@ class Continuity : public Module {
     const Kernel& kernel = *sim.kernel();
     const NeighbourList& nl = sim.neighbours;
     const std::size_t n = p.size();
-    const double* x = p.field("position").data.data();
-    const double* v = p.field("velocity").data.data();
-    const double* m = p.field("mass").data.data();
-    const double* h = p.field("h").data.data();
-    double* rho = p.field("density").data.data();
-    double* rate = p.field("density_rate").data.data();
-    double* grad = p.field("velocity_gradient").data.data();
-    double* correction = share_ ? p.field("kernel_correction").data.data() : nullptr;
+    const double* x = x_.in(p);
+    const double* v = v_.in(p);
+    const double* m = m_.in(p);
+    const double* h = h_.in(p);
+    double* rho = rho_.in(p);
+    double* rate = rate_.in(p);
+    double* grad = grad_.in(p);
+    double* correction = share_ ? correction_.in(p) : nullptr;
     volume_.resize(n);  // V_j = m_j / rho_j once per particle, not once per pair
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
@@ -221,6 +228,10 @@ class Continuity : public Module {
   std::vector<MaterialGroups> materials_;
   bool correct_, share_;
   std::vector<double> volume_;
+  FieldReader<Vector> x_, v_;
+  FieldReader<Scalar> m_, h_;
+  FieldWriter<Scalar> rho_, rate_;
+  FieldWriter<Tensor> grad_, correction_;
 };
 
 // ---- momentum (eq. 3) ----
@@ -239,11 +250,19 @@ class Momentum : public Module {
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
-    std::vector<std::string> reads = {"position", "velocity", "mass", "h", "density", "pressure", "sound_speed",
-                                      "velocity_gradient"};
-    if (deviatoric_) reads.push_back("stress");
-    if (correct_) reads.push_back("kernel_correction");
-    d.runs_at(Stage::acceleration).reads(reads).writes({"acceleration", "internal_energy"});
+    d.runs_at(Stage::acceleration);
+    x_ = d.reads<Vector>("position");
+    v_ = d.reads<Vector>("velocity");
+    m_ = d.reads<Scalar>("mass");
+    h_ = d.reads<Scalar>("h");
+    rho_ = d.reads<Scalar>("density");
+    pressure_ = d.reads<Scalar>("pressure");
+    sound_speed_ = d.reads<Scalar>("sound_speed");
+    L_ = d.reads<Tensor>("velocity_gradient");
+    if (deviatoric_) S_ = d.reads<Tensor>("stress");
+    if (correct_) correction_ = d.reads<Tensor>("kernel_correction");
+    acc_ = d.writes<Vector>("acceleration");
+    energy_ = d.writes<Scalar>("internal_energy");
   }
 
   void run(Stage, Simulation& sim) override {
@@ -261,10 +280,10 @@ class Momentum : public Module {
   double stable_time_step(const Simulation& sim) const override {
     const Particles& p = sim.particles;
     const int D = p.dimension();
-    const double* v = p.field("velocity").data.data();
-    const double* a = p.field("acceleration").data.data();
-    const double* h = p.field("h").data.data();
-    const double* c = p.field("sound_speed").data.data();
+    const double* v = v_.in(p);
+    const double* a = acc_.in(p);
+    const double* h = h_.in(p);
+    const double* c = sound_speed_.in(p);
     const std::size_t n = p.size();
     // mu from the last force evaluation; if refinement or merging changed the particles since, the
     // largest of all stands for each.
@@ -295,17 +314,17 @@ class Momentum : public Module {
     const Kernel& kernel = *sim.kernel();
     const NeighbourList& nl = sim.neighbours;
     const std::size_t n = p.size();
-    const double* x = p.field("position").data.data();
-    const double* v = p.field("velocity").data.data();
-    const double* m = p.field("mass").data.data();
-    const double* h = p.field("h").data.data();
-    const double* rho = p.field("density").data.data();
-    const double* pr = p.field("pressure").data.data();
-    const double* c = p.field("sound_speed").data.data();
-    const double* S = deviatoric_ ? p.field("stress").data.data() : nullptr;
-    double* acc = p.field("acceleration").data.data();
-    const double* L = p.field("velocity_gradient").data.data();
-    double* energy = p.field("internal_energy").data.data();
+    const double* x = x_.in(p);
+    const double* v = v_.in(p);
+    const double* m = m_.in(p);
+    const double* h = h_.in(p);
+    const double* rho = rho_.in(p);
+    const double* pr = pressure_.in(p);
+    const double* c = sound_speed_.in(p);
+    const double* S = deviatoric_ ? S_.in(p) : nullptr;
+    double* acc = acc_.in(p);
+    const double* L = L_.in(p);
+    double* energy = energy_.in(p);
     const double dt = sim.dt;
 
     // sigma_i / rho_i^2 and the artificial stress R_i per particle, once.
@@ -313,7 +332,7 @@ class Momentum : public Module {
     // momentum_correction: the same corrected kernel gradient C_i grad W, C_i = M_i^-T, as the velocity
     // gradient (continuity computed it); then the work of the pair forces is exactly sigma : L and
     // energy is conserved. Correcting L alone feeds energy in (blow-ups near free surfaces in bending).
-    const double* correction = correct_ ? p.field("kernel_correction").data.data() : nullptr;
+    const double* correction = correct_ ? correction_.in(p) : nullptr;
     artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
     spacing_.assign(eps_ > 0 ? n : 0, 0.0);
     mu_max_.assign(beta_ > 0 ? n : 0, 0.0);  // max_j |mu_ij| of each particle, for the time step
@@ -415,6 +434,11 @@ class Momentum : public Module {
   std::vector<double> sigma_, artificial_, spacing_;
   std::vector<double> mu_max_;
   std::uint64_t mu_revision_ = 0;  ///< Particles::revision() of mu_max_
+  FieldReader<Vector> x_, v_;
+  FieldReader<Scalar> m_, h_, rho_, pressure_, sound_speed_;
+  FieldReader<Tensor> L_, S_, correction_;
+  FieldWriter<Vector> acc_;
+  FieldWriter<Scalar> energy_;
 };
 
 }  // namespace
