@@ -15,9 +15,12 @@ class LinearDamping : public Module {
   explicit LinearDamping(const ModuleArgs& a)
       : c_(a.params.real("coefficient")), groups_(a.params.names("groups")), where_(a.params.where("groups")) {}
 
-  // Runs at the acceleration stage, after the framework has zeroed the acceleration.
+  // Runs at the acceleration stage, after the framework has zeroed the acceleration. The handles
+  // are how run() reaches the fields it declared.
   void declare(ModuleDeclaration& d) override {
-    d.runs_at(Stage::acceleration).reads({"velocity"}).writes({"acceleration"});
+    d.runs_at(Stage::acceleration);
+    velocity_ = d.reads<Vector>("velocity");
+    acceleration_ = d.writes<Vector>("acceleration");
   }
 
   // The groups exist now: check the names the deck gave.
@@ -25,14 +28,14 @@ class LinearDamping : public Module {
 
   void run(Stage, Simulation& sim) override {
     Particles& p = sim.particles;
-    const FieldArray& v = p.field("velocity");
-    FieldArray& a = p.field("acceleration");
+    const double* v = velocity_.in(p);  // dim values per particle
+    double* a = acceleration_.in(p);
     const int dim = p.dimension();
     const std::size_t n = p.size();
 #pragma omp parallel for
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
-      for (int d = 0; d < dim; ++d) a.at(i)[d] -= c_ * v.at(i)[d];
+      for (int d = 0; d < dim; ++d) a[i * dim + d] -= c_ * v[i * dim + d];
     }
   }
 
@@ -43,6 +46,8 @@ class LinearDamping : public Module {
   double c_;
   GroupSelection groups_;
   SourceLocation where_;
+  FieldReader<Vector> velocity_;
+  FieldWriter<Vector> acceleration_;
 };
 
 void register_linear_damping(Registrar& r) {
