@@ -45,22 +45,16 @@ void ModuleDeclaration::use(const std::string& field, std::optional<FieldKind> k
   if (kind) typed_.push_back({field, *kind, false});
 }
 
-ModuleDeclaration& ModuleDeclaration::initialises(std::vector<std::string> f) {
-  initialised_.insert(initialised_.end(), f.begin(), f.end());
-  return *this;
+ModuleDeclaration& ModuleDeclaration::initialises(std::vector<std::string>) {
+  throw std::logic_error("ModuleDeclaration::initialises(names) is module ABI 1");
 }
-ModuleDeclaration& ModuleDeclaration::reads(std::vector<std::string> f) {
-  if (stages_.empty()) throw std::logic_error("ModuleDeclaration: reads() before runs_at()");
-  auto& r = stages_.back().reads;
-  r.insert(r.end(), f.begin(), f.end());
-  return *this;
+ModuleDeclaration& ModuleDeclaration::reads(std::vector<std::string>) {
+  throw std::logic_error("ModuleDeclaration::reads(names) is module ABI 1");
 }
-ModuleDeclaration& ModuleDeclaration::writes(std::vector<std::string> f) {
-  if (stages_.empty()) throw std::logic_error("ModuleDeclaration: writes() before runs_at()");
-  auto& w = stages_.back().writes;
-  w.insert(w.end(), f.begin(), f.end());
-  return *this;
+ModuleDeclaration& ModuleDeclaration::writes(std::vector<std::string>) {
+  throw std::logic_error("ModuleDeclaration::writes(names) is module ABI 1");
 }
+
 ModuleDeclaration& ModuleDeclaration::defines(FieldSpec spec) {
   defined_.push_back(std::move(spec));
   return *this;

@@ -26,7 +26,10 @@ class Hook : public Module {
   explicit Hook(const ModuleArgs& a) : stage_(a.params.string("stage")) {}
   void declare(ModuleDeclaration& d) override {
     for (Stage s : kAllStages)
-      if (stage_ == to_string(s)) d.runs_at(s).reads({"position"}).writes({"position"});
+      if (stage_ == to_string(s)) {
+        d.runs_at(s);
+        d.updates<Vector>("position");  // what a hook may touch; it reaches the fields by name
+      }
   }
   void run(Stage s, Simulation& sim) override {
     if (hook) hook(s, sim);

@@ -48,7 +48,10 @@ class RandomMarks : public Base {
  public:
   explicit RandomMarks(const ModuleArgs& a)
       : fraction_(a.params.real("fraction")), seed_(static_cast<std::uint64_t>(a.params.integer("seed"))) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(stage).reads({"position"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(stage);
+    d.reads<Vector>("position");
+  }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     std::mt19937_64 rng(seed_ * 1000003u + static_cast<std::uint64_t>(sim.step));
     std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -24,7 +24,11 @@ Captured* g_capture = nullptr;
 class Probe : public Module {
  public:
   explicit Probe(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output).reads({"position", "velocity"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::output);
+    d.reads<Vector>("position");
+    d.reads<Vector>("velocity");
+  }
   void setup(Simulation&) override { ++g_capture->setups; }
   void finish(Simulation& sim) override {
     g_capture->particles = sim.particles;

@@ -41,8 +41,8 @@ TEST(Scheduler, RunsStagesInPipelineOrderWhateverTheDeckOrder) {
   std::vector<std::string> log;
   ModuleDeclaration out_decl, force_decl, eos_decl;
   out_decl.runs_at(Stage::output);
-  force_decl.runs_at(Stage::acceleration).writes({"acceleration"});
-  eos_decl.runs_at(Stage::equation_of_state).writes({"pressure"});
+  force_decl.runs_at(Stage::acceleration).writes<Vector>("acceleration");
+  eos_decl.runs_at(Stage::equation_of_state).writes<Scalar>("pressure");
   Recorder out("out", log, out_decl), force("force", log, force_decl), eos("eos", log, eos_decl);
   Scheduler sch;
   for (Module* m : {static_cast<Module*>(&out), static_cast<Module*>(&force), static_cast<Module*>(&eos)}) {
@@ -58,9 +58,14 @@ TEST(Scheduler, RunsStagesInPipelineOrderWhateverTheDeckOrder) {
 TEST(Scheduler, ReportsEveryFieldReadButNeverWritten) {
   std::vector<std::string> log;
   ModuleDeclaration strength, damage, fine;
-  strength.runs_at(Stage::strength).reads({"density", "stress"}).writes({"von_mises"});
-  damage.runs_at(Stage::damage).reads({"plastic_strain", "von_mises"});
-  fine.initialises({"density"});
+  strength.runs_at(Stage::strength);
+  strength.reads<Scalar>("density");
+  strength.reads<Tensor>("stress");
+  strength.writes<Scalar>("von_mises");
+  damage.runs_at(Stage::damage);
+  damage.reads<Scalar>("plastic_strain");
+  damage.reads<Scalar>("von_mises");
+  fine.initialises<Scalar>("density");
   Recorder a("a", log, strength), b("b", log, damage), c("c", log, fine);
   Scheduler sch;
   sch.add(a, strength, "strength/test [Materials/steel/Strength]");
@@ -83,7 +88,7 @@ TEST(Scheduler, ReportsEveryFieldReadButNeverWritten) {
 TEST(Scheduler, AllocatesOnlyDeclaredFields) {
   std::vector<std::string> log;
   ModuleDeclaration d;
-  d.runs_at(Stage::acceleration).writes({"acceleration"});
+  d.runs_at(Stage::acceleration).writes<Vector>("acceleration");
   d.defines({"my_field", FieldKind::vector, "a plugin's field"});
   Recorder r("r", log, d);
   Scheduler sch;

@@ -21,7 +21,11 @@ Particles* g_capture = nullptr;
 class Probe : public Module {
  public:
   explicit Probe(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output).reads({"position", "mass"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::output);
+    d.reads<Vector>("position");
+    d.reads<Scalar>("mass");
+  }
   void setup(Simulation& sim) override { *g_capture = sim.particles; }
 };
 
@@ -37,13 +41,18 @@ std::string deck(int dimension, const std::string& geometry, const std::string& 
 class GripMaker : public Module {
  public:
   explicit GripMaker(const ModuleArgs&) {}
-  void declare(ModuleDeclaration& d) override { d.initialises({"position", "mass", "h"}); }
+  void declare(ModuleDeclaration& d) override {
+    d.initialises<Vector>("position");
+    mass_ = d.initialises<Scalar>("mass");
+    h_ = d.initialises<Scalar>("h");
+  }
   void setup(Simulation& sim) override {
     std::size_t i = sim.particles.append(1);
     sim.particles.group[i] = sim.particles.group_index("grips");
-    sim.particles.field("mass").data[i] = 1;
-    sim.particles.field("h").data[i] = 1;
+    mass_.in(sim.particles)[i] = 1;
+    h_.in(sim.particles)[i] = 1;
   }
+  FieldWriter<Scalar> mass_, h_;
 };
 
 struct Fixture {

@@ -95,10 +95,6 @@ class ADAPTSPH_API ModuleDeclaration {
     return FieldReader<Kind>(std::move(field), true);
   }
 
-  ModuleDeclaration& initialises(std::vector<std::string> fields);
-  ModuleDeclaration& reads(std::vector<std::string> fields);
-  ModuleDeclaration& writes(std::vector<std::string> fields);
-
   /// A field outside the standard catalogue that this module introduces.
   ModuleDeclaration& defines(FieldSpec spec);
   /// This module loops over neighbour pairs: the deck needs a [Kernel], and the neighbour
@@ -116,6 +112,12 @@ class ADAPTSPH_API ModuleDeclaration {
  private:
   enum class Use { read, write, read_write, initialise };
   void use(const std::string& field, std::optional<FieldKind> kind, Use how);
+
+  // Module ABI 1 declared fields by name, and its libraries link against these. They stay, out of
+  // reach, so that such a library loads far enough for the loader to refuse it by its ABI version.
+  ModuleDeclaration& initialises(std::vector<std::string>);
+  ModuleDeclaration& reads(std::vector<std::string>);
+  ModuleDeclaration& writes(std::vector<std::string>);
 
   std::vector<StageUse> stages_;
   std::vector<std::string> initialised_, reads_when_called_;
