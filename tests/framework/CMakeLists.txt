@@ -1,6 +1,6 @@
 # Module libraries that are broken on purpose, one directory each, for the loader's error paths.
 set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-set(test_plugins good wrong_abi wrong_fingerprint not_a_plugin unresolved duplicate_name
+set(test_plugins good wrong_abi old_abi wrong_fingerprint not_a_plugin unresolved duplicate_name
     duplicate_builtin throwing unknown_category)
 foreach(p ${test_plugins})
   adaptsph_add_module(test_plugin_${p} SOURCES plugins/${p}.cpp OUTPUT_DIRECTORY ${test_plugin_dir}/${p})

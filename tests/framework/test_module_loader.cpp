@@ -61,6 +61,16 @@ TEST_F(LoaderTest, WrongAbiNamesFileAndBothVersions) {
   EXPECT_NE(msg.find("this adaptsph has " + std::to_string(ADAPTSPH_ABI_VERSION)), std::string::npos) << msg;
 }
 
+// An ABI 1 library links against member functions ABI 2 no longer offers; it must still be refused
+// by its version, not fail to load on a missing symbol.
+TEST_F(LoaderTest, LibraryOfTheFirstAbiIsRefusedByItsVersion) {
+  std::string msg = load_error_of("old_abi");
+  EXPECT_NE(msg.find("libtest_plugin_old_abi.so: it was built for module ABI version 1, this adaptsph has " +
+                     std::to_string(ADAPTSPH_ABI_VERSION)),
+            std::string::npos)
+      << msg;
+}
+
 TEST_F(LoaderTest, WrongFingerprintPrintsBothSides) {
   std::string msg = load_error_of("wrong_fingerprint");
   EXPECT_NE(msg.find("libtest_plugin_wrong_fingerprint.so"), std::string::npos) << msg;
