@@ -23,7 +23,7 @@ class History : public Module {
     for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text));
   }
 
-  // The reductions' fields are named by the deck and found by name at setup.
+  // The reductions' fields, which the deck names, are looked up by name (resolve(), reduce()).
   void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::diagnostics);
     position_ = d.reads<Vector>("position");

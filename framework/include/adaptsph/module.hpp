@@ -68,7 +68,7 @@ class ADAPTSPH_API ModuleDeclaration {
     use(field, kind_of<Kind>(), Use::read);
     return FieldReader<Kind>(std::move(field), false);
   }
-  /// A field written at this stage (and possibly read: the module reads what it writes).
+  /// A field written at this stage; the module may read what it writes.
   template <class Kind>
   FieldWriter<Kind> writes(std::string field) {
     use(field, kind_of<Kind>(), Use::write);
