@@ -24,9 +24,12 @@ class Hook : public Module {
  public:
   inline static std::function<void(Stage, Simulation&)> hook;
   explicit Hook(const ModuleArgs& a) : stage_(a.params.string("stage")) {}
-  void declare(ModuleDeclaration& d) const override {
+  void declare(ModuleDeclaration& d) override {
     for (const StageInfo& s : kStages)
-      if (stage_ == s.name) d.runs_at(s.stage).reads({"position"}).writes({"position"});
+      if (stage_ == s.name) {
+        d.runs_at(s.stage);
+        d.updates<Vector>("position");  // what a hook may touch; it reaches the fields by name
+      }
   }
   void run(Stage s, Simulation& sim) override {
     if (hook) hook(s, sim);
