@@ -22,7 +22,7 @@ namespace {
 class Damage : public Module {
  public:
   explicit Damage(const ModuleArgs& a)
-      : material_(MaterialConstants::from(a)), groups_(material_.groups), params_(a.material), label_(a.params.module) {}
+      : material_(MaterialConstants::from(a)), groups_(material_.groups) {}
 
   void declare(ModuleDeclaration& d) override {
     d.defines({"intact_stress", FieldKind::tensor, "deviatoric stress of the undamaged material, before eq. 16 (Pa)"});
@@ -35,23 +35,14 @@ class Damage : public Module {
     pressure_ = d.updates<Scalar>("pressure");
     von_mises_ = d.updates<Scalar>("von_mises");
     plastic_strain_ = d.reads<Scalar>("plastic_strain");
+    d.needs_from_material("plastic_strain", "damage grows with plastic strain",
+                          "use a plastic strength model: [Strength] type = von_mises (or johnson_cook) ... []");
     damage_ = d.updates<Scalar>("damage");
     intact_ = d.writes<Tensor>("intact_stress");
     declare_growth(d);
   }
 
-  // Every module exists by now, so the material's strength model is known.
-  void setup(Simulation& sim) override {
-    const auto strength = StrengthRecord::of(params_);
-    const std::string head = "[" + material_.block + "/Damage] " + label_ + ": damage grows with plastic strain, but ";
-    if (!strength)
-      throw InputError(SourceLocation{}, head + "[" + material_.block + "] has no [Strength] block",
-                       {"add a plastic strength model: [Strength] type = von_mises (or johnson_cook) ... []"});
-    if (!strength->plastic)
-      throw InputError(SourceLocation{}, head + "its strength model " + strength->model + " is never plastic",
-                       {"use a plastic strength model: strength/von_mises or strength/johnson_cook"});
-    groups_.resolve(sim.particles, {});
-  }
+  void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
 
   void run(Stage stage, Simulation& sim) override {
     if (stage == Stage::equation_of_state) {
@@ -105,8 +96,6 @@ class Damage : public Module {
     }
   }
 
-  const Params* params_;
-  std::string label_;
   FieldWriter<Tensor> stress_, intact_;
   // What restore() reads, at the equation-of-state stage.
   FieldReader<Tensor> restore_intact_;

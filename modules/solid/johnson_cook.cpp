@@ -73,8 +73,7 @@ class JohnsonCook : public Module {
         flow_{a.params.real("A"), a.params.real("B"), a.params.real("n"), a.params.real("C"),
               a.params.real("reference_strain_rate")},
         m_(a.params.real("m")),
-        room_(a.params.real("room_temperature")),
-        record_(a.material, "strength/johnson_cook", true) {
+        room_(a.params.real("room_temperature")) {
     material_.require_elastic("strength/johnson_cook");
     shear_ = material_.shear_modulus();
     const std::string where = "[" + a.block_path + "] strength/johnson_cook: ";
@@ -192,7 +191,6 @@ class JohnsonCook : public Module {
   GroupSelection groups_;
   FlowStress flow_;
   double m_, room_, melt_ = 0.0, initial_ = 0.0;
-  StrengthRecord record_;
   bool heating_ = false, tracks_temperature_ = false;
   double specific_heat_ = 0.0, taylor_quinney_ = 0.0, shear_ = 0.0;
   FieldReader<Tensor> velocity_gradient_;

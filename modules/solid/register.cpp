@@ -2,8 +2,6 @@
 
 #include <adaptsph/plugin.hpp>
 
-#include <map>
-#include <mutex>
 
 namespace adaptsph::solid {
 
@@ -26,31 +24,6 @@ void MaterialConstants::require_elastic(const std::string& model) const {
   if (poisson_ratio < -1) missing.push_back("poisson_ratio");
   if (!missing.empty())
     throw errors.block_error(model + " needs " + join(missing, " and ") + " in the material block");
-}
-
-namespace {
-std::mutex records_mutex;
-std::map<const Params*, StrengthRecord::Entry>& records() {
-  static std::map<const Params*, StrengthRecord::Entry> r;
-  return r;
-}
-}  // namespace
-
-StrengthRecord::StrengthRecord(const Params* material, std::string model, bool plastic) : material_(material) {
-  std::lock_guard<std::mutex> lock(records_mutex);
-  records()[material_] = {std::move(model), plastic};
-}
-
-StrengthRecord::~StrengthRecord() {
-  std::lock_guard<std::mutex> lock(records_mutex);
-  records().erase(material_);
-}
-
-std::optional<StrengthRecord::Entry> StrengthRecord::of(const Params* material) {
-  std::lock_guard<std::mutex> lock(records_mutex);
-  auto it = records().find(material);
-  if (it == records().end()) return std::nullopt;
-  return it->second;
 }
 
 namespace {

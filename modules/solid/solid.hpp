@@ -3,7 +3,6 @@
 #include <adaptsph/groups.hpp>
 #include <adaptsph/registry.hpp>
 
-#include <optional>
 #include <string>
 
 namespace adaptsph::solid {
@@ -27,25 +26,6 @@ struct MaterialConstants {
   void require_elastic(const std::string& model) const;
   double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
   double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
-};
-
-/// Which strength model each material has, for its damage model to check: damage grows with
-/// plastic strain, so it needs a plastic one. A strength model holds one record while it exists;
-/// the key is the material's parameter block, which lives as long as the plan holding both.
-class StrengthRecord {
- public:
-  struct Entry {
-    std::string model;  ///< "strength/von_mises"
-    bool plastic;
-  };
-  StrengthRecord(const Params* material, std::string model, bool plastic);
-  ~StrengthRecord();
-  StrengthRecord(const StrengthRecord&) = delete;
-  StrengthRecord& operator=(const StrengthRecord&) = delete;
-  static std::optional<Entry> of(const Params* material);
-
- private:
-  const Params* material_;
 };
 
 }  // namespace adaptsph::solid

@@ -17,8 +17,7 @@ class Strength : public Module {
   Strength(const ModuleArgs& a, std::string name, bool plastic)
       : material_(MaterialConstants::from(a)),
         groups_(material_.groups),
-        plastic_(plastic),
-        record_(a.material, "strength/" + name, plastic) {
+        plastic_(plastic) {
     material_.require_elastic("strength/" + name);
     shear_ = material_.shear_modulus();
     if (plastic) yield_ = a.params.real("yield_stress");
@@ -71,7 +70,6 @@ class Strength : public Module {
   MaterialConstants material_;
   GroupSelection groups_;
   bool plastic_;
-  StrengthRecord record_;  // lets a damage model of this material check it has plastic strain
   double shear_ = 0.0, yield_ = 0.0;
   FieldReader<Tensor> velocity_gradient_;
   FieldWriter<Tensor> stress_;

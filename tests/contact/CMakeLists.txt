@@ -11,7 +11,8 @@ target_compile_definitions(contact_physics_tests PRIVATE
   ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
 add_dependencies(contact_physics_tests adaptsph adaptsph_contact adaptsph_geometry adaptsph_conditions
   adaptsph_integrators adaptsph_output adaptsph_solid adaptsph_kernels)
-# One thread each, as tests/tensile says why; a high COST starts them early (the torus takes minutes).
+# A high COST starts them early (the torus takes minutes). Not pinned to one thread: the 3D torus
+# run needs both cores (it timed out at 300 s on one thread of a loaded machine).
 gtest_discover_tests(contact_physics_tests
-  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 200
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" LABELS physics TIMEOUT 300 COST 200
   DISCOVERY_TIMEOUT 60)

@@ -538,10 +538,10 @@ TEST(JohnsonCookInput, BadValuesAreReportedBeforeTheRun) {
     EXPECT_NE(message.find(b.expected), std::string::npos) << "expected '" << b.expected << "' in:\n" << message;
   }
   // Damage in a material without plastic strength, next to one with plasticity: the field exists, but
-  // not for these particles.
+  // not for these particles. The error lists the material's models.
   for (const auto& [strength, expected] :
-       {std::pair<std::string, std::string>{"", "[Materials/steel] has no [Strength] block"},
-        {"[Strength]\n type = elastic\n[]\n", "its strength model strength/elastic is never plastic"}}) {
+       {std::pair<std::string, std::string>{"", "the models of [Materials/steel]: eos/mie_gruneisen [Materials/steel/EOS]\n"},
+        {"[Strength]\n type = elastic\n[]\n", "strength/elastic [Materials/steel/Strength]\n"}}) {
     std::string two = deck_with(strength + "[Damage]\n type = johnson_cook\n D1 = 0.05\n D2 = 3.44\n[]\n"
                                 "groups = block\n[]\n[plastic]\n density = 7700 kg/m^3\n youngs_modulus = 210 GPa\n"
                                 " poisson_ratio = 0.3\n groups = other\n [EOS]\n type = mie_gruneisen\n []\n" +
@@ -550,10 +550,11 @@ TEST(JohnsonCookInput, BadValuesAreReportedBeforeTheRun) {
                 "[other]\n type = box\n origin = '5 mm, 0'\n size = '4 mm, 4 mm'\n spacing = 0.5 mm\n"
                 " density = 7700 kg/m^3\n smoothing_length_factor = 1.5\n[]\n");
     const std::string message = error_of(two);
-    EXPECT_NE(message.find("[Materials/steel/Damage] damage/johnson_cook: damage grows with plastic strain, but " +
-                           expected),
+    EXPECT_NE(message.find("[Materials/steel/Damage] damage/johnson_cook: damage grows with plastic strain, but no "
+                           "model of [Materials/steel] writes 'plastic_strain'"),
               std::string::npos)
         << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
   }
   // and a good deck runs
   EXPECT_EQ(error_of(deck_with(jc("specific_heat = 480 J/(kg*K)") +

@@ -10,7 +10,7 @@ target_compile_definitions(physics_tests PRIVATE
 add_dependencies(physics_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output
   adaptsph_solid adaptsph_kernels)
 # Each test is a full run of seconds to tens of seconds: label them 'physics' (ctest -L physics, or -LE physics
-# to leave them out). One thread each, as tests/tensile says why; a high COST starts them early.
+# to leave them out). A high COST starts them early.
 gtest_discover_tests(physics_tests
-  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 100
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" LABELS physics TIMEOUT 300 COST 100
   DISCOVERY_TIMEOUT 60)

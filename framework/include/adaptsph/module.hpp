@@ -143,6 +143,18 @@ class ADAPTSPH_API ModuleDeclaration {
   ModuleDeclaration& uses_neighbours() { neighbours_ = true; return *this; }
   bool needs_neighbours() const { return neighbours_; }
 
+  /// A field a model of this module's own material must write (damage grows with the plastic
+  /// strain of its material's strength model): Plan::build refuses a deck where none does, for a
+  /// module inside [Materials/<name>]. `why` is what the module does with it, `fix` a note.
+  struct MaterialNeed {
+    std::string field, why, fix;
+  };
+  ModuleDeclaration& needs_from_material(std::string field, std::string why, std::string fix) {
+    material_needs_.push_back({std::move(field), std::move(why), std::move(fix)});
+    return *this;
+  }
+  const std::vector<MaterialNeed>& material_needs() const { return material_needs_; }
+
   const std::vector<StageUse>& stages() const { return stages_; }
   const std::vector<std::string>& initialised() const { return initialised_; }
   /// Fields read outside the module's own stages (reads() before runs_at()).
@@ -164,6 +176,7 @@ class ADAPTSPH_API ModuleDeclaration {
   std::vector<std::string> initialised_, reads_when_called_;
   std::vector<FieldSpec> defined_;
   std::vector<TypedField> typed_;
+  std::vector<MaterialNeed> material_needs_;
   bool neighbours_ = false;
 };
 

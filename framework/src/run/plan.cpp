@@ -96,6 +96,7 @@ class PlanBuilder {
     validate_module_blocks();
     stop_on_errors();
     build_modules();
+    check_material_needs();
     stop_on_errors();
     wire_sph_scheme();
     stop_on_errors();
@@ -262,6 +263,7 @@ class PlanBuilder {
       mi.category = pe.entry->schema.category;
       mi.type = pe.entry->schema.name;
       mi.params = std::move(pe.params);
+      mi.location = pe.block->location;
       try {
         const Params* material = nullptr;
         for (const auto& [path, mp] : materials_)
@@ -281,6 +283,42 @@ class PlanBuilder {
     std::stable_sort(plan_->modules.begin(), plan_->modules.end(), [](const ModuleInstance& a, const ModuleInstance& b) {
       return category_order(a.category) < category_order(b.category);
     });
+  }
+
+  // What a material's models need of each other (ModuleDeclaration::needs_from_material): a field
+  // some model of the same [Materials/<name>] block writes. The field may exist for another
+  // material, so the scheduler's check that it is written somewhere is not enough; a field no
+  // module writes at all is left to that check, so the mistake is reported once.
+  void check_material_needs() {
+    auto writes = [](const ModuleInstance& m, const std::string& field) {
+      for (const auto& use : m.declaration.stages())
+        if (std::find(use.writes.begin(), use.writes.end(), field) != use.writes.end()) return true;
+      return false;
+    };
+    for (const auto& m : plan_->modules) {
+      for (const auto& need : m.declaration.material_needs()) {
+        if (std::none_of(plan_->modules.begin(), plan_->modules.end(), [&](const auto& o) { return writes(o, need.field); }))
+          continue;
+        const auto material = std::find_if(materials_.begin(), materials_.end(), [&](const auto& entry) {
+          return m.block_path.rfind(entry.first + "/", 0) == 0;
+        });
+        if (material == materials_.end()) continue;
+        const std::string& path = material->first;
+        std::vector<std::string> models;
+        bool written = false;
+        for (const auto& other : plan_->modules) {
+          if (other.block_path.rfind(path + "/", 0) != 0 || &other == &m) continue;
+          models.push_back(other.category + "/" + other.type + " [" + other.block_path + "]");
+          written = written || writes(other, need.field);
+        }
+        if (written) continue;
+        auto& d = diag_.error(m.location, "[" + m.block_path + "] " + m.category + "/" + m.type + ": " + need.why +
+                                              ", but no model of [" + path + "] writes '" + need.field + "'");
+        d.notes.push_back(models.empty() ? "[" + path + "] has no other model"
+                                         : "the models of [" + path + "]: " + join(models));
+        d.notes.push_back(need.fix);
+      }
+    }
   }
 
   // The kernel, and for decks with materials the SPH scheme: neighbour search, continuity and
