@@ -197,7 +197,7 @@ class AreaStrategy : public CoarseningStrategy {
  public:
   explicit AreaStrategy(const ModuleArgs& a)
       : N_(merge_size(a)), box_(a.params.real("box_size")), dynamic_(a.params.string("division") == "dynamic"),
-        box_where_(a.params.where("box_size")) {}
+        errors_(a.params) {}
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
     // in group(), which the coarsening driver calls
@@ -210,10 +210,10 @@ class AreaStrategy : public CoarseningStrategy {
   void setup(Simulation& sim) override {
     const double support = sim.kernel()->support(), limit = support / (2.0 * std::sqrt(sim.dimension()));
     if (box_ > limit)
-      throw InputError(box_where_, "coarsening_strategy/area: box_size = " + std::to_string(box_) +
-                                       " links particles farther apart than the kernel support (" +
-                                       std::to_string(support) + " h) in " + std::to_string(sim.dimension()) + "D",
-                       {"use box_size <= support / (2 sqrt(d)) = " + std::to_string(limit)});
+      throw errors_.param_error("box_size",
+                                std::to_string(box_) + " links particles farther apart than the kernel support (" +
+                                    std::to_string(support) + " h) in " + std::to_string(sim.dimension()) + "D",
+                                {"use box_size <= support / (2 sqrt(d)) = " + std::to_string(limit)});
   }
 
   std::vector<std::vector<std::size_t>> group(const Simulation& sim, const std::vector<char>& eligible) const override {
@@ -330,7 +330,7 @@ class AreaStrategy : public CoarseningStrategy {
   std::size_t N_;
   double box_;
   bool dynamic_;
-  SourceLocation box_where_;
+  BlockErrors errors_;
   FieldReader<Vector> x_;
   FieldReader<Scalar> h_;
 };

@@ -97,14 +97,16 @@ struct CriterionField {
   std::string name, field;
   FieldComponent resolved;
   FieldReader<AnyKind> values;  ///< the whole field, whatever its kind
+  BlockErrors errors;
 
-  CriterionField(const std::string& n, int dimension) : name(n), field(component_field(n, dimension)) {}
+  explicit CriterionField(const ModuleArgs& a)
+      : name(a.params.string("field")), field(component_field(name, a.dimension)), errors(a.params) {}
   void declare(ModuleDeclaration& d) { values = d.reads<AnyKind>(field); }
-  void resolve(const Simulation& sim, const std::string& module) {
+  void resolve(const Simulation& sim) {
     try {
       resolved = find_component(sim.particles, name);
     } catch (const std::invalid_argument& e) {
-      throw InputError(SourceLocation{}, module + ": " + e.what());
+      throw errors.param_error("field", e.what());
     }
   }
   int stride(const Simulation& sim) const { return values.components(sim.particles); }
@@ -116,14 +118,14 @@ struct CriterionField {
 class FieldAbove : public RefinementCriterion {
  public:
   explicit FieldAbove(const ModuleArgs& a)
-      : field_(a.params.string("field"), a.dimension),
+      : field_(a),
         threshold_(a.params.real("threshold")),
         per_level_(a.params.real("per_level")) {}
   void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement);
     field_.declare(d);
   }
-  void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/field_above"); }
+  void setup(Simulation& sim) override { field_.resolve(sim); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* f = field_.values.in(sim.particles);
     const int stride = field_.stride(sim), offset = field_.resolved.component;
@@ -140,7 +142,7 @@ class FieldAbove : public RefinementCriterion {
 class GradientAbove : public RefinementCriterion {
  public:
   explicit GradientAbove(const ModuleArgs& a)
-      : field_(a.params.string("field"), a.dimension), threshold_(a.params.real("threshold")) {}
+      : field_(a), threshold_(a.params.real("threshold")) {}
   void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::refinement);
     field_.declare(d);
@@ -150,7 +152,7 @@ class GradientAbove : public RefinementCriterion {
     h_ = d.reads<Scalar>("h");
     d.uses_neighbours();
   }
-  void setup(Simulation& sim) override { field_.resolve(sim, "refinement_criterion/gradient"); }
+  void setup(Simulation& sim) override { field_.resolve(sim); }
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const Particles& p = sim.particles;
     const int dim = p.dimension();

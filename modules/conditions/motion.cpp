@@ -13,7 +13,7 @@ namespace {
 
 class ImposedMotion : public Module {
  public:
-  explicit ImposedMotion(const ModuleArgs& a) : selection_(a.params), block_(a.block_path) {
+  explicit ImposedMotion(const ModuleArgs& a) : selection_(a.params), block_(a.block_path), errors_(a.params) {
     if (a.params.has("velocity")) velocity_ = a.params.vector_function("velocity");
   }
 
@@ -32,7 +32,7 @@ class ImposedMotion : public Module {
   void setup(Simulation& sim) override {
     selection_.resolve(sim.particles);
     if (selection_.size() == 0)
-      throw InputError(SourceLocation{}, "[" + block_ + "] selects no particles; check 'groups' and 'region'");
+      throw errors_.block_error("selects no particles; check 'groups' and 'region'");
     const Particles& p = sim.particles;
     const int dim = p.dimension();
     const double* x = x_.in(p);
@@ -97,6 +97,7 @@ class ImposedMotion : public Module {
 
   ParticleSelection selection_;
   std::string block_;
+  BlockErrors errors_;
   std::vector<double> start_;
   VectorExpression velocity_;
   FieldWriter<Scalar> imposed_;

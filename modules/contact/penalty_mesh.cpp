@@ -39,10 +39,9 @@ class PenaltyMesh : public Module {
         factor_(a.params.real("time_step_factor")),
         dim_(a.dimension) {
     if (body_names_.empty())
-      throw InputError(bodies_where_, "[" + block_ + "] 'bodies' names no body", {"name [Bodies] sub-blocks, e.g. bodies = floor"});
+      throw a.params.param_error("bodies", "names no body", {"name [Bodies] sub-blocks, e.g. bodies = floor"});
     if (!(s_ <= R_))
-      throw InputError(a.params.where("switch_distance"), "[" + block_ + "] 'switch_distance' must not exceed 'range'",
-                       {"s = R (the default) gives a purely repulsive force"});
+      throw a.params.param_error("switch_distance", "must not exceed 'range'", {"s = R (the default) gives a purely repulsive force"});
     // |dF/dd| is largest at d = 0 (eq. 17 differentiated).
     stiffness_ = psi_ * (4 * R_ * R_ - 2 * (R_ - s_) * (R_ - s_)) / (R_ * s_ * (2 * R_ - s_));
   }

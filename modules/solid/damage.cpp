@@ -118,9 +118,8 @@ class JohnsonCookDamage : public Damage {
         d5_(a.params.real("D5")),
         reference_rate_(a.params.real("reference_strain_rate")) {
     if (!(d1_ + d2_ > 0.0))
-      throw InputError(a.params.where("D1"),
-                       "[" + a.block_path + "] damage/johnson_cook: D1 + D2 = " + std::to_string(d1_ + d2_) +
-                           " is the fracture strain at zero triaxiality (eq. 15) and must be positive");
+      throw a.params.param_error("D1", "D1 + D2 = " + std::to_string(d1_ + d2_) +
+                                           " is the fracture strain at zero triaxiality (eq. 15) and must be positive");
   }
 
  private:
