@@ -302,6 +302,10 @@ class Momentum : public Module {
   }
 
  private:
+  // Longer than the framework's other functions on purpose: the pair loop computes each pair's
+  // distance, kernel gradient and viscosity once and uses them in every term (stress, artificial
+  // stress, viscosity, hourglass control, heating); split by term, it would walk the pairs once
+  // per term.
   template <int D>
   void compute(Simulation& sim) {
     Particles& p = sim.particles;
