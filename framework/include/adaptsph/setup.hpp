@@ -39,7 +39,6 @@ struct ADAPTSPH_API ModuleInstance {
   Params params;
   ModulePtr module;
   ModuleDeclaration declaration;
-  SourceLocation location;  ///< the module's block in the deck
   std::string label() const { return category + "/" + type + " [" + block_path + "]"; }
 };
 

@@ -126,6 +126,8 @@ class Merger {
     double* ph = p_.field("h").data.data();
     double* prho = rho_ ? p_.field("density").data.data() : nullptr;
     double* energy = p_.has_field("internal_energy") ? p_.field("internal_energy").data.data() : nullptr;
+    double* refined_at = p_.has_field("refined_at_step") ? p_.field("refined_at_step").data.data() : nullptr;
+    double* damage = p_.has_field("damage") ? p_.field("damage").data.data() : nullptr;
     for (std::size_t k = 0; k < accepted.size(); ++k) {
       const Merged& g = accepted[k];
       const std::size_t j = first + k;
@@ -142,7 +144,7 @@ class Merger {
       }
       // The kinetic energy of the velocity spread becomes heat: total energy is kept.
       if (energy) energy[j] += g.spread / g.m;
-      write_identity(g, j);
+      write_identity(g, j, refined_at, damage);
       for (std::size_t i : *g.set) remove[i] = 1;
       report.merged += g.set->size();
     }
@@ -208,9 +210,7 @@ class Merger {
   }
 
   // Level, group, id and family of merged particle j; refinement time and damage from its set.
-  void write_identity(const Merged& g, std::size_t j) {
-    double* refined_at = p_.has_field("refined_at_step") ? p_.field("refined_at_step").data.data() : nullptr;
-    double* damage = p_.has_field("damage") ? p_.field("damage").data.data() : nullptr;
+  void write_identity(const Merged& g, std::size_t j, double* refined_at, double* damage) {
     std::int32_t level = p_.level[g.set->front()];
     double latest = -1.0;
     for (std::size_t i : *g.set) {

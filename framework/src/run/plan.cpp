@@ -25,6 +25,13 @@ int category_order(const std::string& c) {
   return 2;
 }
 
+// Whether a module declares that it writes `field` at one of its stages.
+bool writes_field(const ModuleInstance& m, const std::string& field) {
+  for (const auto& use : m.declaration.stages())
+    if (std::find(use.writes.begin(), use.writes.end(), field) != use.writes.end()) return true;
+  return false;
+}
+
 // A module block that passed validation, waiting to be built.
 struct PendingModule {
   const DeckBlock* block;
@@ -263,13 +270,10 @@ class PlanBuilder {
       mi.category = pe.entry->schema.category;
       mi.type = pe.entry->schema.name;
       mi.params = std::move(pe.params);
-      mi.location = pe.block->location;
       try {
-        const Params* material = nullptr;
-        for (const auto& [path, mp] : materials_)
-          if (pe.block->path.rfind(path + "/", 0) == 0) material = mp;
-        mi.module = registry_.create(
-            *pe.entry, ModuleArgs{mi.params, pe.block->path, pe.block->name, plan_->settings.dimension, material});
+        const auto material = material_of(pe.block->path);
+        mi.module = registry_.create(*pe.entry, ModuleArgs{mi.params, pe.block->path, pe.block->name, plan_->settings.dimension,
+                                                           material == materials_.end() ? nullptr : material->second});
         mi.module->declare(mi.declaration);
       } catch (const InputError& e) {
         diag_.append(e.diagnostics());
@@ -290,18 +294,11 @@ class PlanBuilder {
   // material, so the scheduler's check that it is written somewhere is not enough; a field no
   // module writes at all is left to that check, so the mistake is reported once.
   void check_material_needs() {
-    auto writes = [](const ModuleInstance& m, const std::string& field) {
-      for (const auto& use : m.declaration.stages())
-        if (std::find(use.writes.begin(), use.writes.end(), field) != use.writes.end()) return true;
-      return false;
-    };
     for (const auto& m : plan_->modules) {
       for (const auto& need : m.declaration.material_needs()) {
-        if (std::none_of(plan_->modules.begin(), plan_->modules.end(), [&](const auto& o) { return writes(o, need.field); }))
-          continue;
-        const auto material = std::find_if(materials_.begin(), materials_.end(), [&](const auto& entry) {
-          return m.block_path.rfind(entry.first + "/", 0) == 0;
-        });
+        const auto& ms = plan_->modules;
+        if (std::none_of(ms.begin(), ms.end(), [&](const auto& o) { return writes_field(o, need.field); })) continue;
+        const auto material = material_of(m.block_path);
         if (material == materials_.end()) continue;
         const std::string& path = material->first;
         std::vector<std::string> models;
@@ -309,10 +306,10 @@ class PlanBuilder {
         for (const auto& other : plan_->modules) {
           if (other.block_path.rfind(path + "/", 0) != 0 || &other == &m) continue;
           models.push_back(other.category + "/" + other.type + " [" + other.block_path + "]");
-          written = written || writes(other, need.field);
+          written = written || writes_field(other, need.field);
         }
         if (written) continue;
-        auto& d = diag_.error(m.location, "[" + m.block_path + "] " + m.category + "/" + m.type + ": " + need.why +
+        auto& d = diag_.error(m.params.location, "[" + m.block_path + "] " + m.category + "/" + m.type + ": " + need.why +
                                               ", but no model of [" + path + "] writes '" + need.field + "'");
         d.notes.push_back(models.empty() ? "[" + path + "] has no other model"
                                          : "the models of [" + path + "]: " + join(models));
@@ -326,8 +323,7 @@ class PlanBuilder {
   void wire_sph_scheme() {
     bool writes_stress = false, needs_neighbours = !material_groups_.empty();
     for (auto& m : plan_->modules) {
-      for (const auto& use : m.declaration.stages())
-        if (std::find(use.writes.begin(), use.writes.end(), "stress") != use.writes.end()) writes_stress = true;
+      writes_stress = writes_stress || writes_field(m, "stress");
       needs_neighbours = needs_neighbours || m.declaration.needs_neighbours();
       if (m.category == "kernel") {
         plan_->kernel = dynamic_cast<const KernelModule*>(m.module.get());
@@ -393,6 +389,12 @@ class PlanBuilder {
     }
     Diagnostics fields = plan_->scheduler.check_fields({"position", "velocity", "mass", "h"});
     if (fields.has_errors()) throw InputError(fields);
+  }
+
+  // The [Materials/<name>] block a module block sits in, or materials_.end().
+  std::map<std::string, const Params*>::const_iterator material_of(const std::string& block_path) const {
+    return std::find_if(materials_.begin(), materials_.end(),
+                        [&](const auto& entry) { return block_path.rfind(entry.first + "/", 0) == 0; });
   }
 
   const Deck& deck_;

@@ -39,12 +39,13 @@ void check_finite(const Simulation& sim) {
 // collapsed to a millionth of the first (`first_dt`, 0 before the first step): the state is
 // blowing up.
 double stable_time_step(const Plan& plan, const Simulation& sim, double first_dt) {
-  const auto [dt, limiter, by_sph] = time_step_limit(plan, sim);
+  const TimeStepLimit limit = time_step_limit(plan, sim);
+  const double dt = limit.dt;
   if (!std::isfinite(dt)) throw RunError("no module limits the time step; set 'dt' in [Integrator]");
   const double first = first_dt > 0.0 ? first_dt : dt;  // a first step of 0 or NaN fails too
   if (!(dt > 1e-6 * first))
     throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": the time step collapsed to " +
-                   seconds(dt) + " (first step " + seconds(first) + "), limited by " + limiter +
+                   seconds(dt) + " (first step " + seconds(first) + "), limited by " + limit.limiter +
                    "; the run is unstable (see the last output for where)");
   return dt;
 }
