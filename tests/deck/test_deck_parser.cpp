@@ -589,6 +589,42 @@ TEST(DeckParser, EveryBadOverrideIsReported) {
   EXPECT_NE(d.format().find("3 errors; nothing was run."), std::string::npos);
 }
 
+// A misspelt variable used to become a new variable that nothing read: the run went on with the
+// deck's value.
+TEST(DeckParser, AnOverrideOfAVariableTheDeckDoesNotDefineIsAnError) {
+  Deck deck = override_deck();
+  Diagnostics d = override_errors(deck, {"LL=70mm"});
+  ASSERT_EQ(d.error_count(), 1) << d.format();
+  EXPECT_NE(d.format().find("the deck has no variable 'LL' to override"), std::string::npos) << d.format();
+  EXPECT_NE(d.format().find("did you mean 'L'"), std::string::npos) << d.format();
+}
+
+// A study file's case writes its overrides as deck lines; their errors point there.
+TEST(DeckParser, LocatedOverridesReportWhereTheyWereWritten) {
+  Deck study = parse_deck_text("[Case]\n  Geometry/blok/spacing = 1 mm\n  L = 60 mm\n[]\n", "s.study");
+  const DeckBlock* c = study.root.child("Case");
+  ASSERT_NE(c, nullptr);
+  std::vector<DeckOverride> overrides;
+  for (const DeckEntry& e : c->entries) overrides.push_back({e.key, e.value, e.key_location, e.value_location, e.quoted});
+  Deck deck = override_deck();
+  try {
+    apply_located_overrides(deck, overrides);
+    ADD_FAILURE() << "a missing block was accepted";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.diagnostics().error_count(), 1) << e.diagnostics().format();
+    EXPECT_EQ(e.diagnostics().all()[0].location.str(), "s.study:2:12");
+  }
+  EXPECT_EQ(deck.root.find("L")->value, "60 mm");
+}
+
+TEST(DeckParser, AVariableNameCannotHoldASlash) {
+  Deck deck = parse_deck_text("a/b = 1\n", "v.deck");
+  Diagnostics diag;
+  DeckVariables::from_deck(deck.root, diag);
+  ASSERT_EQ(diag.error_count(), 1);
+  EXPECT_NE(diag.format().find("'/' reads as a division"), std::string::npos) << diag.format();
+}
+
 // ---- how the diagnostics read ----
 
 TEST(DeckParser, DiagnosticFormatQuotesTheLineWithACaret) {

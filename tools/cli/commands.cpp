@@ -5,6 +5,7 @@ namespace adaptsph::cli {
 
 Command run_command();
 Command check_command();
+Command study_command();
 Command list_command();
 Command describe_command();
 Command docs_command();
@@ -15,8 +16,8 @@ Command version_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
-      run_command(),     check_command(),       list_command(), describe_command(), docs_command(),
-      pattern_command(), pattern_map_command(), help_command(), version_command(),
+      run_command(),     check_command(),       study_command(), list_command(), describe_command(), docs_command(),
+      pattern_command(), pattern_map_command(), help_command(),  version_command(),
   };
   return table;
 }

@@ -1,6 +1,7 @@
 // adaptsph pattern-map: where a split pattern's optimised masses are positive over (eps, alpha),
 // the critical alpha per eps, and a picture of it (paper Fig. 9).
 #include "pattern_query.hpp"
+#include "plot_script.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -36,24 +37,6 @@ Range parse_range(const std::string& option, const std::string& text) {
       r.count > 2000 || !(r.from <= r.to))
     throw usage_error("--" + option + " '" + text + "' is not FROM:TO:N with FROM <= TO and 1 <= N <= 2000");
   return r;
-}
-
-/// The plotting script: installed beside the executable's share directory, or in the source tree.
-std::filesystem::path plot_script() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "adaptsph" / "pattern_map.py";
-    if (fs::exists(installed)) return installed;
-  }
-  return fs::path(ADAPTSPH_SOURCE_DIR) / "tools" / "plot" / "pattern_map.py";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
 }
 
 int pattern_map(const Invocation& call) {
@@ -134,24 +117,12 @@ int pattern_map(const Invocation& call) {
 
   std::filesystem::path png = csv;
   png.replace_extension(".png");
-  const char* python_env = std::getenv("ADAPTSPH_PYTHON");
-  const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
-  const std::filesystem::path script = plot_script();
-  if (!std::filesystem::exists(script) || !std::filesystem::exists(python)) {
-    std::cout << "no picture: " << (std::filesystem::exists(script) ? python : script.string())
-              << " does not exist; the CSV files are complete\n";
-    return ok;
-  }
-  const std::string title = label(q) + ", optimised masses";
-  const std::string cmd = shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(csv.string()) +
-                          " " + shell_quote(critical_csv.string()) + " " + shell_quote(png.string()) + " " +
-                          shell_quote(title);
-  std::cout.flush();
-  if (std::system(cmd.c_str()) == 0)
+  const std::string why =
+      run_plot_script("pattern_map.py", {csv.string(), critical_csv.string(), png.string(), label(q) + ", optimised masses"});
+  if (why.empty())
     std::cout << "wrote " << png.string() << '\n';
   else
-    std::cout << "no picture: " << python << " could not draw it (needs matplotlib: apt install python3-matplotlib; "
-              << "set ADAPTSPH_PYTHON to use another interpreter); the CSV files are complete\n";
+    std::cout << "no picture: " << why << "; the CSV files are complete\n";
   return ok;
 }
 

@@ -56,4 +56,15 @@ ADAPTSPH_API Deck parse_deck_text(const std::string& text, const std::string& na
 /// error with a suggestion. Throws InputError listing every bad override.
 ADAPTSPH_API void apply_overrides(Deck& deck, const std::vector<std::string>& overrides);
 
+/// One override written elsewhere than on the command line (a case of a study file): its errors
+/// point at where it was written. A variable the deck does not define is an error (a new one
+/// would be read by nothing); a block's schema refuses an unknown key when the plan is built.
+struct ADAPTSPH_API DeckOverride {
+  std::string path;  ///< "Block/sub/key", or a variable's name
+  std::string value;
+  SourceLocation key_location, value_location;
+  bool quoted = false;
+};
+ADAPTSPH_API void apply_located_overrides(Deck& deck, const std::vector<DeckOverride>& overrides);
+
 }  // namespace adaptsph

@@ -264,7 +264,9 @@ class Parser {
   std::size_t parse_entry(const std::shared_ptr<SourceFile>& f, const std::string& t, std::size_t ls,
                           std::size_t p, std::size_t end, int& line_no) {
     std::size_t k = p;
-    while (k < end && (is_name_char(t[k]) || t[k] == ':')) ++k;
+    // '/' for the "Block/key = value" overrides of a study file's cases; a deck's variables and
+    // blocks refuse such keys (DeckVariables::from_deck, the schemas).
+    while (k < end && (is_name_char(t[k]) || t[k] == ':' || t[k] == '/')) ++k;
     std::size_t eq = k;
     while (eq < end && is_space(t[eq])) ++eq;
     if (k == p || !is_name_start(t[p]) || eq >= end || t[eq] != '=') {
@@ -381,27 +383,49 @@ void apply_overrides(Deck& deck, const std::vector<std::string>& overrides) {
       continue;
     }
     std::string lhs = o.substr(0, eq);
-    std::string value = o.substr(eq + 1);
     while (!lhs.empty() && lhs.back() == ' ') lhs.pop_back();
     std::size_t vstart = eq + 1;
     while (vstart < o.size() && o[vstart] == ' ') ++vstart;
-    value = o.substr(vstart);
+    std::string value = o.substr(vstart);
     bool quoted = false;
     if (value.size() >= 2 && (value.front() == '\'' || value.front() == '"') && value.back() == value.front()) {
       value = value.substr(1, value.size() - 2);
       ++vstart;
       quoted = true;
     }
+    if (value.empty()) {
+      diag.error(loc(eq, 1), "override of '" + lhs + "' has no value");
+      continue;
+    }
+    try {  // one at a time, so the errors come in the order of the overrides
+      apply_located_overrides(deck, {{lhs, value, loc(0, lhs.size()), loc(vstart, value.size()), quoted}});
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+    }
+  }
+  if (diag.has_errors()) throw InputError(diag);
+}
+
+void apply_located_overrides(Deck& deck, const std::vector<DeckOverride>& overrides) {
+  Diagnostics diag;
+  for (const DeckOverride& o : overrides) {
+    // A part of the path, located within the path as written.
+    auto part = [&](std::size_t col, std::size_t len) {
+      SourceLocation l = o.key_location;
+      l.column += static_cast<int>(col);
+      l.length = static_cast<int>(std::max<std::size_t>(len, 1));
+      return l;
+    };
     DeckBlock* block = &deck.root;
     std::size_t seg_start = 0;
     bool ok = true;
     for (;;) {
-      std::size_t slash = lhs.find('/', seg_start);
+      std::size_t slash = o.path.find('/', seg_start);
       if (slash == std::string::npos) break;
-      std::string seg = lhs.substr(seg_start, slash - seg_start);
+      std::string seg = o.path.substr(seg_start, slash - seg_start);
       DeckBlock* next = block->child(seg);
       if (!next) {
-        diag.error(loc(seg_start, seg.size()),
+        diag.error(part(seg_start, seg.size()),
                    "the deck has no block [" + (block->path.empty() ? seg : block->path + "/" + seg) + "]")
             .notes.push_back(suggestion_note(seg, block->child_names(), "blocks here"));
         ok = false;
@@ -411,26 +435,33 @@ void apply_overrides(Deck& deck, const std::vector<std::string>& overrides) {
       seg_start = slash + 1;
     }
     if (!ok) continue;
-    std::string key = lhs.substr(seg_start);
+    std::string key = o.path.substr(seg_start);
     if (key.empty() || !is_name_start(key[0]) ||
         !std::all_of(key.begin(), key.end(), [](char c) { return is_name_char(c) || c == ':'; })) {
-      diag.error(loc(seg_start, key.size()), "'" + key + "' is not a valid parameter name");
+      diag.error(part(seg_start, key.size()), "'" + key + "' is not a valid parameter name");
       continue;
     }
-    if (value.empty()) {
-      diag.error(loc(eq, 1), "override of '" + lhs + "' has no value");
+    if (o.value.empty()) {
+      diag.error(o.key_location, "override of '" + o.path + "' has no value");
       continue;
     }
     DeckEntry* e = block->find(key);
+    if (!e && block == &deck.root) {
+      // A block's schema refuses an unknown key later; a new variable would be used by nothing.
+      std::vector<std::string> names = deck.root.keys();
+      auto& d = diag.error(o.key_location, "the deck has no variable '" + key + "' to override");
+      d.notes.push_back(names.empty() ? "the deck defines no variables" : suggestion_note(key, names, "variables"));
+      continue;
+    }
     if (!e) {
       block->entries.push_back({});
       e = &block->entries.back();
       e->key = key;
     }
-    e->key_location = loc(seg_start, key.size());
-    e->value = value;
-    e->value_location = loc(vstart, value.size());
-    e->quoted = quoted;
+    e->key_location = part(seg_start, key.size());
+    e->value = o.value;
+    e->value_location = o.value_location;
+    e->quoted = o.quoted;
   }
   if (diag.has_errors()) throw InputError(diag);
 }

@@ -284,6 +284,11 @@ DeckVariables DeckVariables::from_deck(const DeckBlock& root, Diagnostics& diag)
                                      (e.key == "t" ? "time" : e.key == "pi" ? "the number pi" : "a coordinate"));
       continue;
     }
+    if (e.key.find('/') != std::string::npos) {
+      diag.error(e.key_location, "'" + e.key + "' cannot be a deck variable: '/' reads as a division in expressions")
+          .notes.push_back("'Block/key = value' sets a block's parameter only among a study file's overrides");
+      continue;
+    }
     Variable v;
     v.name = e.key;
     try {
