@@ -56,6 +56,15 @@ SourceLocation at_column(SourceLocation where, int column) {
 
 SeriesProbe::SeriesProbe(const Study& study, const Case& c) : study_(study), case_(c), vars_(c.variables) {
   for (const auto& col : study.columns) vars_.add(numeric(col.name, kProbe, col.dimension));
+  for (const auto& s : study.series) {
+    try {
+      const adaptsph::Quantity v = evaluate_scalar(s.expression, vars_);
+      vars_.add(numeric(s.name, v.value, v.dimension));
+    } catch (const ValueError& e) {
+      series_errors_.error(at_column(s.where, e.column), "[Series] '" + s.name + "': " + e.what()).notes = e.notes;
+      vars_.add(numeric(s.name, kProbe, {}));
+    }
+  }
 }
 
 Dimension SeriesProbe::dimension_of(const std::string& expression) {
@@ -67,15 +76,7 @@ Dimension SeriesProbe::dimension_of(const std::string& expression) {
 }
 
 void SeriesProbe::check(Diagnostics& diag) {
-  for (const auto& s : study_.series) {
-    try {
-      const adaptsph::Quantity v = evaluate_scalar(s.expression, vars_);
-      vars_.add(numeric(s.name, v.value, v.dimension));
-    } catch (const ValueError& e) {
-      diag.error(at_column(s.where, e.column), "[Series] '" + s.name + "': " + e.what()).notes = e.notes;
-      vars_.add(numeric(s.name, kProbe, {}));
-    }
-  }
+  diag.append(series_errors_);
   DeckVariables with_quantities = case_.variables;
   for (const auto& q : study_.quantities) {
     const Dimension want = q.unit.dimension;
@@ -84,13 +85,13 @@ void SeriesProbe::check(Diagnostics& diag) {
       try {
         const adaptsph::Quantity v = evaluate_scalar(text, vars);
         if (must_be && v.dimension_known && v.dimension != *must_be) {
-          diag.error(q.location, in_block(q, key) + "'" + text + "' is " + with_article(v.dimension.name()) +
+diag.error(q.written_at.at(key), in_block(q, key) + "'" + text + "' is " + with_article(v.dimension.name()) +
                                      ", but the quantity is in " + q.unit_text + " (" + must_be->name() + ")");
           return std::nullopt;
         }
         return v.dimension;
       } catch (const ValueError& e) {
-        auto& d = diag.error(q.location, in_block(q, key) + e.what());
+        auto& d = diag.error(at_column(q.written_at.at(key), e.column), in_block(q, key) + e.what());
         d.notes = e.notes;
         return std::nullopt;
       }

@@ -33,7 +33,8 @@ class SeriesProbe {
  private:
   const Study& study_;
   const Case& case_;
-  DeckVariables vars_;
+  DeckVariables vars_;  ///< the case's variables, the columns and the series, at probe values
+  Diagnostics series_errors_;
 };
 
 /// One quantity of one case: its value in SI, or why there is none.

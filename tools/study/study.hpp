@@ -8,6 +8,7 @@
 #include <adaptsph/values.hpp>
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,6 +79,7 @@ struct Quantity {
   std::string value;        ///< expression
   Reference reference;
   SourceLocation location;  ///< the block's header
+  std::map<std::string, SourceLocation> written_at;  ///< where each expression's text starts
 };
 
 /// One run of the base deck.

@@ -147,7 +147,16 @@ class StudyReader {
 
  private:
   void add(const InputError& e) { diag_.append(e.diagnostics()); }
-  void add(const Diagnostic& d) { diag_.error(d.location, d.message).notes = d.notes; }
+  // A problem of a case's override is the same in every case of its sweep: reported once.
+  void add(const Diagnostic& d) {
+    if (!reported_.insert(d.location.str() + d.message).second) return;
+    diag_.error(d.location, d.message).notes = d.notes;
+  }
+  // The case's name where the location does not say it (a problem in the base deck).
+  void add_for_case(const Case& c, Diagnostic d) {
+    if (!(d.location.known() && d.location.file->name == study_.file.string())) d.message = "case '" + c.name + "': " + d.message;
+    add(d);
+  }
 
   void check_block_names() {
     for (const auto& b : file_.root.children)
@@ -287,6 +296,8 @@ class StudyReader {
       q.count = static_cast<int>(p.integer("count"));
       q.fraction = p.real("fraction");
       q.value = p.has("value") ? p.string("value") : "";
+      for (const char* key : {"of", "where", "at", "value"})
+        q.written_at[key] = p.has(key) && p.where(key).known() ? p.where(key) : q.location;
       level_text_[q.name] = {p.string("level"), p.where("level")};
       after_text_[q.name] = {p.string("after"), p.where("after")};
       read_reference(q, p);
@@ -480,16 +491,20 @@ class StudyReader {
     c.directory = directory_name(c.name);
     Deck deck = base_;
     std::unique_ptr<Plan> plan;
+    bool overridden = true;
     try {
       apply_located_overrides(deck, c.overrides);
+    } catch (const InputError& e) {  // the good ones are applied: the plan shows the other problems
+      for (const Diagnostic& d : e.diagnostics().all()) add_for_case(c, d);
+      overridden = false;
+    }
+    try {
       plan = Plan::build(deck, registry_, loader_);
     } catch (const InputError& e) {
-      for (Diagnostic d : e.diagnostics().all()) {
-        d.message = "case '" + c.name + "': " + d.message;
-        add(d);
-      }
+      for (const Diagnostic& d : e.diagnostics().all()) add_for_case(c, d);
       return;
     }
+    if (!overridden) return;
     c.variables = plan->variables;
     try {
       const adaptsph::Quantity h = evaluate_scalar(study_.spacing, c.variables);
@@ -505,10 +520,7 @@ class StudyReader {
     try {
       c.estimated_particle_steps = cli::estimate_run(*plan).particle_steps;
     } catch (const InputError& e) {
-      for (Diagnostic d : e.diagnostics().all()) {
-        d.message = "case '" + c.name + "': " + d.message;
-        add(d);
-      }
+      for (const Diagnostic& d : e.diagnostics().all()) add_for_case(c, d);
     } catch (const RunError& e) {
       diag_.error(case_blocks_.count(c.block) ? case_blocks_[c.block]->location : SourceLocation{},
                   "case '" + c.name + "' stops in its first step: " + std::string(e.what()));
@@ -541,7 +553,7 @@ class StudyReader {
                   const std::string& key) {
     try {
       const adaptsph::Quantity v = evaluate_scalar(text.first, study_.base_variables);
-      if (v.dimension_known && v.dimension != want)
+      if (v.dimension_known && v.dimension != want && v.value != 0.0)  // a zero fits any unit
         diag_.error(text.second, "[Quantities/" + q.name + "] '" + key + "': '" + text.first + "' is " +
                                      with_article(v.dimension.name()) + ", but 'of' is " + with_article(want.name()));
       return v.value;
@@ -559,6 +571,7 @@ class StudyReader {
   Diagnostics diag_;
   SourceLocation spacing_where_;
   std::set<std::string> names_;
+  std::set<std::string> reported_;
   std::map<std::string, const DeckBlock*> case_blocks_;
   std::map<std::string, SourceLocation> extrapolate_where_;
   std::map<std::string, std::pair<std::string, SourceLocation>> level_text_, after_text_;

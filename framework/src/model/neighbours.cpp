@@ -1,6 +1,7 @@
 #include <adaptsph/dimension.hpp>
 #include <adaptsph/neighbours.hpp>
 #include <adaptsph/parallel.hpp>
+#include <adaptsph/simulation.hpp>
 
 #include <algorithm>
 #include <array>
@@ -399,9 +400,11 @@ void NeighbourList::build(const Particles& particles) {
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < d; ++a)
       if (!std::isfinite(x[i * d + a]))
-        throw std::runtime_error("neighbour search: " + describe(particles.id[i]) + " has a non-finite position");
+        // The state went non-finite within the step (the run loop checks it after the step): a
+        // run that stops with a diagnosis, not an internal error.
+        throw RunError("neighbour search: " + describe(particles.id[i]) + " has a non-finite position");
     if (!std::isfinite(h[i]) || h[i] < 0.0)
-      throw std::runtime_error("neighbour search: " + describe(particles.id[i]) + " has smoothing length " +
+      throw RunError("neighbour search: " + describe(particles.id[i]) + " has smoothing length " +
                                std::to_string(h[i]) + " (it must be finite and not negative)");
     h_max = std::max(h_max, h[i]);
     h_min = std::min(h_min, h[i]);
