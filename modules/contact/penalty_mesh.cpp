@@ -6,6 +6,9 @@
 // (face, edge, vertex) at which its distance is locally smallest once, so a flat mesh pushes the same
 // wherever its triangles meet. The opposite forces are summed on the body (force and torque about its
 // reference point, applied where the particle is, so momentum and angular momentum balance exactly).
+// With reference_mass the spring follows each particle's size, a = (m / m_ref)^(1/dim): R and s
+// scale with a, psi with a^(dim-1) (the same pressure per wetted area), so the children of a split
+// meet the wall as their parent did at its own scale, and their step shrinks with a, as the CFL step.
 #include "contact.hpp"
 #include "mesh.hpp"
 
@@ -37,6 +40,7 @@ class PenaltyMesh : public Module {
         friction_(a.params.real("friction")),
         friction_velocity_(a.params.real("friction_velocity")),
         factor_(a.params.real("time_step_factor")),
+        reference_mass_(a.params.has("reference_mass") ? a.params.real("reference_mass") : 0.0),
         dim_(a.dimension) {
     if (body_names_.empty())
       throw a.params.param_error("bodies", "names no body", {"name [Bodies] sub-blocks, e.g. bodies = floor"});
@@ -56,7 +60,7 @@ class PenaltyMesh : public Module {
 
   void setup(Simulation& sim) override {
     groups_.resolve(sim.particles, groups_where_);
-    publish(sim, 0, R_, 0.0);
+    publish(sim, 0, R_, 1.0, 0.0);
   }
 
   void run(Stage, Simulation& sim) override {
@@ -73,8 +77,9 @@ class PenaltyMesh : public Module {
     dissipation_.resize(n);
     count_.resize(n);
     nearest_.resize(n);
+    nearest_fraction_.resize(n);
     long long contacts = 0;
-    double min_distance = R_, potential = 0.0, dissipation = 0.0;
+    double min_distance = R_, min_fraction = 1.0, potential = 0.0, dissipation = 0.0;
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
       Body& body = *bodies_[b];
       const ContactMesh& mesh = *meshes_[b];
@@ -87,19 +92,21 @@ class PenaltyMesh : public Module {
           potential_[i] = dissipation_[i] = 0.0;
           count_[i] = 0;
           nearest_[i] = R_;
+          nearest_fraction_[i] = 1.0;
           if (!groups_.contains(p.group[i])) continue;
+          const Spring k = spring(m[i]);
           const Vec3 xi{x[i * D], x[i * D + 1], D == 3 ? x[i * D + 2] : 0.0};
-          mesh.find(body.to_body(xi), R_, found);
+          mesh.find(body.to_body(xi), k.R, found);
           if (found.empty()) continue;
           const Vec3 vi{v[i * D], v[i * D + 1], D == 3 ? v[i * D + 2] : 0.0};
           const Vec3 vrel = vi - body.velocity_at(xi);
           Vec3 f{0.0, 0.0, 0.0};
           for (const SurfaceContact& sc : found) {
             const Vec3 nrm = body.rotate(sc.normal);
-            const double elastic = penalty(sc.distance);
+            const double elastic = penalty(k, sc.distance);
             const double vn = dot(vrel, nrm);
             // Critical damping of the local spring, so a damping ratio means the same at any depth.
-            const double c = damping_ > 0 ? 2 * damping_ * std::sqrt(local_stiffness(sc.distance) * m[i]) : 0.0;
+            const double c = damping_ > 0 ? 2 * damping_ * std::sqrt(local_stiffness(k, sc.distance) * m[i]) : 0.0;
             double fn = elastic - c * vn;
             // Damping may slow a particle leaving the surface, but not hold it there.
             if (!attraction_) fn = std::max(fn, 0.0);
@@ -110,10 +117,11 @@ class PenaltyMesh : public Module {
               if (speed > 0) fc = fc + (-friction_ * std::abs(fn) * std::min(1.0, speed / friction_velocity_) / speed) * vt;
             }
             f = f + fc;
-            potential_[i] += energy(sc.distance);
+            potential_[i] += energy(k, sc.distance);
             // Power of the non-conservative part against the relative motion.
             dissipation_[i] -= dot(fc - elastic * nrm, vrel);
             nearest_[i] = std::min(nearest_[i], sc.behind ? 0.0 : sc.distance);
+            nearest_fraction_[i] = std::min(nearest_fraction_[i], sc.behind ? 0.0 : sc.distance / k.R);
           }
           count_[i] = static_cast<int>(found.size());
           force_[i] = f;
@@ -131,12 +139,13 @@ class PenaltyMesh : public Module {
         potential += potential_[i];
         dissipation += dissipation_[i];
         min_distance = std::min(min_distance, nearest_[i]);
+        min_fraction = std::min(min_fraction, nearest_fraction_[i]);
       }
       body.contact_force = body.contact_force + F;
       body.contact_torque = body.contact_torque + T;
     }
     dissipated_ += dissipation * sim.dt;
-    publish(sim, contacts, min_distance, potential);
+    publish(sim, contacts, min_distance, min_fraction, potential);
   }
 
   double stable_time_step(const Simulation& sim) const override {
@@ -148,36 +157,49 @@ class PenaltyMesh : public Module {
     if (!std::isfinite(m_min)) return m_min;
     // A particle on the penalty spring oscillates at omega = sqrt(k / m); damping and regularised
     // friction add rates 2 zeta omega and mu psi / (m v_reg), which an explicit step must resolve.
-    const double omega = std::sqrt(stiffness_ / m_min);
+    // Scaled springs: k / m goes as a^-2 and psi / m as a^-1, so the lightest particle is the fastest.
+    const Spring k = spring(m_min);
+    const double omega = std::sqrt(stiffness_ * k.stiffness / m_min);
     double rate = omega * std::max(1.0, damping_);
-    if (friction_ > 0) rate = std::max(rate, friction_ * psi_ / (m_min * friction_velocity_));
+    if (friction_ > 0) rate = std::max(rate, friction_ * k.psi / (m_min * friction_velocity_));
     return factor_ / rate;
   }
 
  private:
+  // The spring of a particle of mass m: psi, R, s, and its stiffness |F'(0)| relative to the deck's.
+  struct Spring {
+    double psi, R, s, stiffness;
+  };
+  Spring spring(double m) const {
+    if (reference_mass_ <= 0) return {psi_, R_, s_, 1.0};
+    const double a = std::pow(m / reference_mass_, 1.0 / dim_);
+    const double area = dim_ == 3 ? a * a : a;
+    return {psi_ * area, R_ * a, s_ * a, area / a};
+  }
   // Eq. 17, without its attractive part unless asked.
-  double penalty(double d) const {
-    if (d >= R_) return 0.0;
-    const double u = R_ - d, w = R_ - s_;
-    const double f = psi_ * (u * u * u * u - w * w * u * u) / (R_ * R_ * s_ * (2 * R_ - s_));
+  double penalty(const Spring& k, double d) const {
+    const double R = k.R, s = k.s;
+    if (d >= R) return 0.0;
+    const double u = R - d, w = R - s;
+    const double f = k.psi * (u * u * u * u - w * w * u * u) / (R * R * s * (2 * R - s));
     return attraction_ ? f : std::max(f, 0.0);
   }
   // |dF/dd| at distance d, the stiffness of the penalty spring there.
-  double local_stiffness(double d) const {
-    if (d >= R_) return 0.0;
-    const double u = R_ - d, w = R_ - s_;
-    return std::max(psi_ * (4 * u * u * u - 2 * w * w * u) / (R_ * R_ * s_ * (2 * R_ - s_)), 0.0);
+  double local_stiffness(const Spring& k, double d) const {
+    const double R = k.R, s = k.s;
+    if (d >= R) return 0.0;
+    const double u = R - d, w = R - s;
+    return std::max(k.psi * (4 * u * u * u - 2 * w * w * u) / (R * R * s * (2 * R - s)), 0.0);
   }
   // The work the force does from d out to R (the potential energy of the contact).
-  double energy(double d) const {
+  double energy(const Spring& k, double d) const {
+    const double R = k.R, s = k.s, w = R - s;
     auto G = [&](double u) {  // antiderivative of F in u = R - d
-      const double w = R_ - s_;
-      return psi_ * (u * u * u * u * u / 5 - w * w * u * u * u / 3) / (R_ * R_ * s_ * (2 * R_ - s_));
+      return k.psi * (u * u * u * u * u / 5 - w * w * u * u * u / 3) / (R * R * s * (2 * R - s));
     };
-    if (d >= R_) return 0.0;
-    const double u = R_ - d;
+    if (d >= R) return 0.0;
+    const double u = R - d;
     if (attraction_) return G(u);
-    const double w = R_ - s_;
     return u > w ? G(u) - G(w) : 0.0;
   }
 
@@ -194,9 +216,10 @@ class PenaltyMesh : public Module {
     }
   }
 
-  void publish(Simulation& sim, long long contacts, double min_distance, double potential) const {
+  void publish(Simulation& sim, long long contacts, double min_distance, double min_fraction, double potential) const {
     sim.monitors[block_ + "/contacts"] = static_cast<double>(contacts);
     sim.monitors[block_ + "/min_distance"] = min_distance;
+    sim.monitors[block_ + "/min_distance_fraction"] = min_fraction;
     sim.monitors[block_ + "/potential_energy"] = potential;
     sim.monitors[block_ + "/dissipated_energy"] = dissipated_;
   }
@@ -209,13 +232,14 @@ class PenaltyMesh : public Module {
   double psi_, R_, s_;
   bool attraction_;
   double damping_, friction_, friction_velocity_, factor_;
+  double reference_mass_;  // 0: one spring for every particle
   int dim_;
   double stiffness_ = 0.0;
   double dissipated_ = 0.0;
   std::vector<Body*> bodies_;
   std::vector<std::unique_ptr<ContactMesh>> meshes_;
   std::vector<Vec3> force_;
-  std::vector<double> potential_, dissipation_, nearest_;
+  std::vector<double> potential_, dissipation_, nearest_, nearest_fraction_;
   std::vector<int> count_;
   FieldReader<Vector> position_, velocity_;
   FieldReader<Scalar> mass_;
@@ -228,7 +252,7 @@ void register_penalty_mesh(Registrar& r) {
   Schema s("contact", "penalty_mesh",
            "Penalty contact between particles and triangle-mesh bodies (eq. 17): F(d) = psi ((R-d)^4 - (R-s)^2 (R-d)^2) "
            "/ (R^2 s (2R-s)) along the surface normal, F(0) = psi, zero beyond R; optional damping and Coulomb "
-           "friction. Publishes <block>/contacts, min_distance, potential_energy and dissipated_energy; the reaction "
+           "friction. Publishes <block>/contacts, min_distance, min_distance_fraction (of the particle's R), potential_energy and dissipated_energy; the reaction "
            "goes to the body (<body block>/force_x, ...). Limits the step to time_step_factor / sqrt(k / m), "
            "k = |F'(0)|.");
   s.names("bodies", "the [Bodies] blocks the particles meet");
@@ -246,6 +270,12 @@ void register_penalty_mesh(Registrar& r) {
   s.real("friction", dim::none, "Coulomb friction coefficient mu").optional("0").at_least(0);
   s.real("friction_velocity", dim::velocity, "sliding speed below which friction is proportional to it (regularisation)")
       .optional("1 mm/s")
+      .above(0);
+  s.real("reference_mass", dim::mass,
+         "the particle mass psi, range and switch_distance are meant for; a particle of mass m then gets R and s "
+         "times a = (m / reference_mass)^(1/dim) and psi times a^(dim-1), so split and merged particles keep the "
+         "wall pressure and a step that scales with their size (default: one spring for every particle)")
+      .optional()
       .above(0);
   s.real("time_step_factor", dim::none, "the step is at most this times 1 / sqrt(k / m_min)").optional("0.3").above(0).at_most(2);
   r.add<PenaltyMesh>(std::move(s));

@@ -10,7 +10,7 @@ target_link_libraries(contact_physics_tests PRIVATE GTest::gtest GTest::gtest_ma
 target_compile_definitions(contact_physics_tests PRIVATE
   ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
 add_dependencies(contact_physics_tests adaptsph adaptsph_contact adaptsph_geometry adaptsph_conditions
-  adaptsph_integrators adaptsph_output adaptsph_solid adaptsph_kernels)
+  adaptsph_integrators adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_adaptivity)
 # A high COST starts them early (the torus takes minutes). Not pinned to one thread: the 3D torus
 # run needs both cores (it timed out at 300 s on one thread of a loaded machine).
 gtest_discover_tests(contact_physics_tests

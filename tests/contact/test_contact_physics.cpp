@@ -341,3 +341,29 @@ TEST(TorusMembrane, FallsFreelyIsStoppedAndRebounds) {
   EXPECT_LT(v_rebound, -v_impact);         // but not faster than it came
   EXPECT_NEAR(-a_after, g, 1e-6 * g);      // flying free again
 }
+
+// A block at rest just outside the floor's range, split whole at the first step
+// (decks/contact/split-on-floor.deck). With reference_mass each child has the spring of its own
+// size: its children stay outside their range, nothing moves, and the spring's step halves with
+// the spacing. One spring for all puts the 144 bottom children inside R (measured without
+// reference_mass: 144 contacts, kinetic energy 0.24 J, the step down to 0.12 of the parents').
+TEST(SplitOnFloor, ChildrenGetTheSpringOfTheirSize) {
+  Table t = run_deck("split-on-floor.deck", "split");
+  ASSERT_GT(t.rows.size(), 5u);
+  const std::size_t last = t.rows.size() - 1;
+  ASSERT_EQ(t.at(0, "particles"), 144);
+  ASSERT_EQ(t.at(1, "particles"), 8 * 144);  // split at the end of the first step
+  ASSERT_EQ(t.at(last, "particles"), 8 * 144);
+  double contacts = 0, kinetic = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    contacts = std::max(contacts, t.at(i, "Contact/floor/contacts"));
+    kinetic = std::max(kinetic, t.at(i, "kinetic_energy"));
+  }
+  const double ratio = t.at(2, "dt") / t.at(1, "dt");  // the last step is cut to end_time
+  std::printf("[ measured ] contacts %.0f, largest kinetic energy %.2e J, step after / before the split %.6f\n",
+              contacts, kinetic, ratio);
+  EXPECT_EQ(contacts, 0);
+  // At rest on the lattice of half the spacing with the same h / spacing: only round-off moves it.
+  EXPECT_LT(kinetic, 1e-15);
+  EXPECT_NEAR(ratio, 0.5, 1e-9);  // k / m of a spring a times as large goes as a^-2
+}
