@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The Taylor bar's measured quantities from a run of decks/taylor-bar/taylor-bar*.deck.
 
-usage: taylor_bar.py OUTPUT_DIR [--dx 0.8mm-in-m] [--rho0 7830]
+usage: taylor_bar.py OUTPUT_DIR [--dx 0.0008] [--rho0 7830]   (base spacing in m)
 
 From the last row of history.csv: final length L_f, impact-face diameter D_f, undeformed length X
 (plastic strain > 1 %), plastic strain and temperature at the face centre, particle counts. Each
@@ -61,15 +61,22 @@ def main():
     D = max(last[names.index("max:position_x:face")] - last[names.index("min:position_x:face")],
             last[names.index("max:position_y:face")] - last[names.index("min:position_y:face")]) + s_face
     X = top - last[names.index("max:position_z:rod:plastic_strain>0.01")]
+    # The lattice's own length: the box rounds length / dx to whole cells (32.0 mm at 0.8 mm).
+    first = [r[0] for r in [col(c) for c in names]]
+    L0 = first[names.index("max:position_z:rod")] - min(first[names.index("min:position_z:face")],
+                                                        first[names.index("min:position_z:centre")]) + dx
+    # Taylor (1948): sigma = rho v0^2 (L0 - X) / (2 (L0 - L_f) ln(L0 / X)).
+    sigma = rho0 * 287.0 ** 2 * (L0 - X) / (2 * (L0 - Lf) * math.log(L0 / X))
     n = col("particles")
     K, U = col("kinetic_energy"), col("internal_energy")
     Ec, Wd = col("Contact/wall/potential_energy"), col("Contact/wall/dissipated_energy")
     E = [(k + u + c + w) / K[0] for k, u, c, w in zip(K, U, Ec, Wd)]
     pz, Iz = col("momentum_z"), col("Bodies/wall/impulse_z")
     dP = max(abs(p + i - pz[0]) for p, i in zip(pz, Iz)) / abs(pz[0])
-    print("particles start/peak/end %d/%d/%d, face spacing %.3g mm" % (n[0], max(n), n[-1], 1e3 * s_face))
-    print("L_f %.2f mm, D_f %.2f mm, X %.2f mm, centre (history) ep %.2f T %.0f K" % (
-        1e3 * Lf, 1e3 * D, 1e3 * X, last[names.index("mean:plastic_strain:centre")],
+    print("particles start/peak/end %d/%d/%d, steps %d, face spacing %.3g mm" % (n[0], max(n), n[-1], last[names.index("step")], 1e3 * s_face))
+    print("L0 %.2f mm, L_f %.2f mm (L_f/L0 %.3f), D_f %.2f mm, X %.2f mm (X/L0 %.3f), Taylor sigma %.0f MPa, "
+          "centre (history) ep %.2f T %.0f K" % (
+        1e3 * L0, 1e3 * Lf, Lf / L0, 1e3 * D, 1e3 * X, X / L0, 1e-6 * sigma, last[names.index("mean:plastic_strain:centre")],
         last[names.index("mean:temperature:centre")]))
     print("energy end %.4f (range %.4f-%.4f), |P + I - P0| <= %.1e |P0|, closest %.2f of R" % (
         E[-1], min(E), max(E), dP,
