@@ -158,7 +158,7 @@ fs::path case_output(const Study& study, const Case& c) { return case_directory(
 
 std::string case_key(const Study& study, const Case& c, const std::string& build) {
   Fingerprint f;
-  const Deck deck = parse_deck_file(study.deck);
+  const Deck deck = parse_deck_file(c.deck);
   for (const auto& file : deck.files) {
     f.add(file);
     f.add_file(file);
@@ -259,7 +259,7 @@ class Runner {
     }
     args.push_back("--summary");
     args.push_back((dir / "summary.txt").string());
-    args.push_back(study_.deck.string());
+    args.push_back(c.deck.string());
     for (const auto& o : c.override_arguments()) args.push_back(o);
     args.push_back("Problem/output_directory=" + case_output(study_, c).string());
     {

@@ -87,6 +87,7 @@ struct Case {
   std::string name;       ///< "uniform/n=12"
   std::string block;      ///< its block in [Cases]: "uniform"
   bool uniform = false;   ///< kind = uniform: a point of the resolution sweep
+  std::filesystem::path deck;  ///< the study's deck, or the case block's own `deck`
   std::string directory;  ///< under the study's output directory: "uniform.n=12"
   std::vector<DeckOverride> overrides;  ///< the study's [Overrides], then the case's own
   DeckVariables variables;              ///< the base deck's variables with the overrides applied

@@ -420,8 +420,14 @@ class StudyReader {
                                           "sweep) or 'adaptive', not '" + kind->value + "'");
       base.uniform = kind->value == "uniform";
     }
+    base.deck = study_.deck;
+    if (const DeckEntry* deck = cb.find("deck")) {
+      base.deck = study_.file.parent_path() / deck->value;
+      if (!fs::exists(base.deck))
+        diag_.error(deck->value_location, "[Cases/" + cb.name + "] 'deck': there is no file " + base.deck.string());
+    }
     for (const auto& e : cb.entries)
-      if (e.key != "kind") base.overrides.push_back(as_override(e));
+      if (e.key != "kind" && e.key != "deck") base.overrides.push_back(as_override(e));
     const DeckBlock* sweep = nullptr;
     for (const auto& child : cb.children) {
       if (child.name == "sweep") sweep = &child;
@@ -489,7 +495,14 @@ class StudyReader {
   // The case's plan: overrides applied, schemas checked, set up once for its estimate.
   void build_case(Case& c) {
     c.directory = directory_name(c.name);
-    Deck deck = base_;
+    if (!fs::exists(c.deck)) return;
+    Deck deck;
+    try {
+      deck = c.deck == study_.deck ? base_ : parse_deck_file(c.deck);
+    } catch (const InputError& e) {
+      for (const Diagnostic& d : e.diagnostics().all()) add_for_case(c, d);
+      return;
+    }
     std::unique_ptr<Plan> plan;
     bool overridden = true;
     try {
