@@ -25,14 +25,19 @@ fs::path write_study(const std::string& name, const std::string& text) {
   return file;
 }
 
-// The study's errors, formatted; "" when it was read.
-std::string errors_of(const fs::path& file) {
+// Reads the study, building every case's plan but setting none up.
+study::Study read(const fs::path& file) {
   Registry& registry = adaptsph::testing::loaded_registry();
   ModuleLoader loader(registry);
   study::ReadOptions options;
   options.estimate = false;
+  return study::read_study(file, registry, loader, options);
+}
+
+// The study's errors, formatted; "" when it was read.
+std::string errors_of(const fs::path& file) {
   try {
-    study::read_study(file, registry, loader, options);
+    read(file);
   } catch (const InputError& e) {
     return e.diagnostics().format();
   }
@@ -178,11 +183,7 @@ TEST(StudyFile, AGoodStudyExpandsItsSweepsIntoNamedCases) {
                                              "    unit = ms\n"
                                              "  []\n"
                                              "[]\n");
-  Registry& registry = adaptsph::testing::loaded_registry();
-  ModuleLoader loader(registry);
-  study::ReadOptions options;
-  options.estimate = false;
-  const study::Study s = study::read_study(f, registry, loader, options);
+  const study::Study s = read(f);
   ASSERT_EQ(s.cases.size(), 6u);
   EXPECT_EQ(s.cases[0].name, "grid/n=6,hfac=1.3");
   EXPECT_EQ(s.cases[3].name, "grid/n=8,hfac=1.5");

@@ -13,9 +13,10 @@ namespace adaptsph::study {
 
 namespace fs = std::filesystem;
 
-double in_unit(const Quantity& q, double si) { return (si - q.unit.offset) / q.unit.factor; }
-
 namespace {
+
+/// A value in the quantity's unit.
+double in_unit(const Quantity& q, double si) { return (si - q.unit.offset) / q.unit.factor; }
 
 std::string num(double v, int digits = 6) {
   if (!std::isfinite(v)) return "";
@@ -39,7 +40,8 @@ std::string percent(double fraction) {
 
 // An error as the tables show it: a percentage when relative, in the unit otherwise.
 std::string error_text(const Quantity& q, const ReferenceValue& ref, double e) {
-  return ref.relative() ? percent(e) : num(e / q.unit.factor, 3) + " " + q.unit_text;
+  if (ref.relative()) return percent(e);
+  return num(e / q.unit.factor, 3) + (q.unit_text == "1" ? "" : " " + q.unit_text);
 }
 
 ReferenceValue reference_of(const Study& study, const Quantity& q, std::size_t qi, const Results& r) {

@@ -36,9 +36,6 @@ struct Results {
 /// Reads each case's history and measures it; then the references and the errors.
 Results evaluate_results(const Study& study, std::vector<Record> records);
 
-/// The value in the quantity's unit.
-double in_unit(const Quantity& q, double si);
-
 /// study.csv, references.csv and study.md in `directory`; returns the markdown.
 std::string write_results(const Study& study, const Results& results, const std::filesystem::path& directory);
 

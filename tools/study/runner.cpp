@@ -68,6 +68,17 @@ double number(const std::map<std::string, std::string>& kv, const std::string& k
   return it == kv.end() ? 0.0 : std::strtod(it->second.c_str(), nullptr);
 }
 
+// The keys `run --summary` writes, which a record repeats.
+void read_run_size(const std::map<std::string, std::string>& kv, Record& r) {
+  r.steps = static_cast<long long>(number(kv, "steps"));
+  r.time = number(kv, "time");
+  r.end_time = number(kv, "end_time");
+  r.particles_initial = number(kv, "particles_initial");
+  r.particles_peak = number(kv, "particles_peak");
+  r.particles_final = number(kv, "particles_final");
+  r.particle_steps = number(kv, "particle_steps");
+}
+
 // The last progress percentage `adaptsph run` wrote into its log: "... (45.0 %) ...".
 double log_fraction(const fs::path& log) {
   std::ifstream in(log, std::ios::binary | std::ios::ate);
@@ -127,13 +138,7 @@ std::optional<Record> read_record(const fs::path& path) {
   r.wall_seconds = number(kv, "wall_seconds");
   r.cpu_seconds = number(kv, "cpu_seconds");
   r.peak_memory_mib = number(kv, "peak_memory_mib");
-  r.steps = static_cast<long long>(number(kv, "steps"));
-  r.time = number(kv, "time");
-  r.end_time = number(kv, "end_time");
-  r.particles_initial = number(kv, "particles_initial");
-  r.particles_peak = number(kv, "particles_peak");
-  r.particles_final = number(kv, "particles_final");
-  r.particle_steps = number(kv, "particle_steps");
+  read_run_size(kv, r);
   return r;
 }
 
@@ -319,13 +324,7 @@ class Runner {
       r.peak_memory_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
       r.exit_code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -WTERMSIG(wstatus);
       const auto summary = read_key_values(dir / "summary.txt");
-      r.steps = static_cast<long long>(number(summary, "steps"));
-      r.time = number(summary, "time");
-      r.end_time = number(summary, "end_time");
-      r.particles_initial = number(summary, "particles_initial");
-      r.particles_peak = number(summary, "particles_peak");
-      r.particles_final = number(summary, "particles_final");
-      r.particle_steps = number(summary, "particle_steps");
+      read_run_size(summary, r);
       if (r.exit_code == 0) {
         r.status = "finished";
       } else {

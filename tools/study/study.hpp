@@ -110,8 +110,6 @@ struct Study {
   std::vector<Quantity> quantities;
   std::vector<Case> cases;
   DeckVariables base_variables;  ///< for the references' expressions
-
-  const Quantity* quantity(const std::string& name) const;
 };
 
 struct ReadOptions {

@@ -26,12 +26,6 @@ std::vector<std::string> Case::override_arguments() const {
   return out;
 }
 
-const Quantity* Study::quantity(const std::string& name) const {
-  for (const auto& q : quantities)
-    if (q.name == name) return &q;
-  return nullptr;
-}
-
 namespace {
 
 const std::vector<std::string> kBlocks = {"Study", "Overrides", "Cases", "Columns", "Series", "Quantities"};
@@ -71,6 +65,11 @@ Schema quantity_schema() {
   return s;
 }
 
+std::string trimmed(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
 /// Splits a sweep's alternatives at the commas outside parentheses.
 std::vector<std::string> split_alternatives(const std::string& text) {
   std::vector<std::string> out;
@@ -87,10 +86,7 @@ std::vector<std::string> split_alternatives(const std::string& text) {
     }
   }
   out.push_back(cur);
-  for (auto& s : out) {
-    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-    s = a == std::string::npos ? "" : s.substr(a, b - a + 1);
-  }
+  for (auto& s : out) s = trimmed(s);
   return out;
 }
 
@@ -226,8 +222,8 @@ class StudyReader {
       }
       Column c;
       c.name = e.key;
-      c.column = split_alternatives(e.value.substr(0, comma))[0];
-      const std::string unit_text = split_alternatives(e.value.substr(comma + 1))[0];
+      c.column = trimmed(e.value.substr(0, comma));
+      const std::string unit_text = trimmed(e.value.substr(comma + 1));
       std::string why;
       const auto unit = unit_text == "1" ? std::optional<Unit>(Unit{}) : parse_unit(unit_text, &why);
       if (!unit) {
@@ -301,7 +297,6 @@ class StudyReader {
       level_text_[q.name] = {p.string("level"), p.where("level")};
       after_text_[q.name] = {p.string("after"), p.where("after")};
       read_reference(q, p);
-      quantity_params_.emplace(q.name, p);
       study_.quantities.push_back(q);
     }
   }
@@ -553,9 +548,9 @@ class StudyReader {
       }
       if (local.has_errors()) return;  // the same mistake would be reported for every case
     }
+    // Levels are in the unit of `of`, known once the probe has its dimension.
+    SeriesProbe probe(study_, study_.cases.front());
     for (auto& q : study_.quantities) {
-      // Levels are in the unit of `of`, known once the probe has its dimension.
-      SeriesProbe probe(study_, study_.cases.front());
       const Dimension of_dim = q.of.empty() ? Dimension{} : probe.dimension_of(q.of);
       q.level = level_in(q, level_text_[q.name], of_dim, "level");
       q.after = level_in(q, after_text_[q.name], of_dim, "after");
@@ -588,7 +583,6 @@ class StudyReader {
   std::map<std::string, const DeckBlock*> case_blocks_;
   std::map<std::string, SourceLocation> extrapolate_where_;
   std::map<std::string, std::pair<std::string, SourceLocation>> level_text_, after_text_;
-  std::map<std::string, Params> quantity_params_;
 };
 
 }  // namespace
