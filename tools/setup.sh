@@ -12,7 +12,7 @@ packages=(
   clang libclang-rt-14-dev                    # libFuzzer for the deck-parser fuzz test
   paraview                                    # pvbatch, for the ParaView test (tests/paraview)
   xvfb xauth                                  # xvfb-run: a display for pvbatch renders (docs pictures)
-  python3-matplotlib                          # the picture of `adaptsph pattern-map`
+  python3-matplotlib                          # the pictures of `adaptsph pattern-map` and `adaptsph study`
 )
 
 missing=()

@@ -158,6 +158,34 @@ TEST(StudyFile, AnExtrapolatedReferenceNeedsAUniformSweepOfThree) {
       << e;
 }
 
+TEST(StudyFile, ACaseBlockMayRunItsOwnDeck) {
+  const std::string tensile = std::string(ADAPTSPH_SOURCE_DIR) + "/decks/tensile/tensile.deck";
+  const std::string quantities = "[Quantities]\n  [t_end]\n    type = final\n    of = time\n    unit = s\n  []\n[]\n";
+  const fs::path bad = write_study("own-deck-missing", kHead +
+                                                         "[Cases]\n"
+                                                         "  [other]\n"
+                                                         "    deck = no-such.deck\n"  // 6
+                                                         "  []\n"
+                                                         "[]\n" + quantities);
+  const std::string e = errors_of(bad);
+  EXPECT_NE(e.find(bad.string() + ":6:12: error: [Cases/other] 'deck': there is no file"), std::string::npos) << e;
+
+  const fs::path good = write_study("own-deck", kHead +
+                                                  "[Cases]\n"
+                                                  "  [plate]\n"
+                                                  "  []\n"
+                                                  "  [strip]\n"
+                                                  "    deck = " + tensile + "\n"
+                                                  "    adaptive = 0\n"  // a variable of the tensile deck only
+                                                  "  []\n"
+                                                  "[]\n" + quantities);
+  const study::Study s = read(good);
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].deck, fs::path(kPlate));
+  EXPECT_EQ(s.cases[1].deck, fs::path(tensile));
+  EXPECT_NEAR(s.cases[1].spacing, 0.5e-3, 1e-15);
+}
+
 TEST(StudyFile, AGoodStudyExpandsItsSweepsIntoNamedCases) {
   const fs::path f = write_study("good", kHead +
                                              "[Cases]\n"
