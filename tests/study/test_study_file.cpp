@@ -45,6 +45,7 @@ std::string errors_of(const fs::path& file) {
 }
 
 const std::string kHead = "[Study]\n  deck = " + kPlate + "\n[]\n";  // lines 1-3
+const std::string kOneCase = "[Cases]\n  [one]\n  []\n[]\n";             // lines 4-7
 
 TEST(StudyFile, OverridesOfMissingKeysAreReportedWhereTheyAreWritten) {
   const fs::path f = write_study("overrides", kHead +
@@ -77,11 +78,7 @@ TEST(StudyFile, OverridesOfMissingKeysAreReportedWhereTheyAreWritten) {
 }
 
 TEST(StudyFile, AReferenceInTheWrongUnitAndAnUnknownMeasureAreErrors) {
-  const fs::path f = write_study("units", kHead +
-                                              "[Cases]\n"
-                                              "  [one]\n"
-                                              "  []\n"
-                                              "[]\n"
+  const fs::path f = write_study("units", kHead + kOneCase +
                                               "[Quantities]\n"              // 8
                                               "  [period]\n"
                                               "    type = final\n"
@@ -105,11 +102,7 @@ TEST(StudyFile, AReferenceInTheWrongUnitAndAnUnknownMeasureAreErrors) {
 }
 
 TEST(StudyFile, AnUnknownQuantityOrColumnInAnExpressionIsAnError) {
-  const fs::path f = write_study("names", kHead +
-                                              "[Cases]\n"
-                                              "  [one]\n"
-                                              "  []\n"
-                                              "[]\n"
+  const fs::path f = write_study("names", kHead + kOneCase +
                                               "[Columns]\n"
                                               "  tip = 'mean:position_y:tip, m'\n"
                                               "[]\n"
