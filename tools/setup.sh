@@ -13,6 +13,8 @@ packages=(
   paraview                                    # pvbatch, for the ParaView test (tests/paraview)
   xvfb xauth                                  # xvfb-run: a display for pvbatch renders (docs pictures)
   python3-matplotlib                          # the pictures of `adaptsph pattern-map` and `adaptsph study`
+  calculix-ccx                                # ccx: the notched specimen's FE reference (tools/fe, tests/notched)
+  gmsh                                        # its mesh (tools/fe/notched_reference.py)
 )
 
 missing=()

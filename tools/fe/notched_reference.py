@@ -35,6 +35,9 @@ ROOT_R = WIDTH - ROOT_L             # right root x = 8.7
 NOTCH_T = ROOT_L                    # notch depth t = 1.3
 NET_WIDTH = ROOT_R - ROOT_L         # ligament d = 7.4
 
+# the programs, from PATH unless --gmsh / --ccx name them
+TOOLS = {"gmsh": "gmsh", "ccx": "ccx"}
+
 # --- steel C45E ---------------------------------------------------------------------------------
 E_MOD = 210000.0   # MPa
 NU = 0.3
@@ -212,7 +215,7 @@ class Mesh:
         self.geo = geo_text(h_root, h_far, dist_min, dist_max)
         with open(os.path.join(work, "notched.geo"), "w") as f:
             f.write(self.geo)
-        run(["gmsh", "notched.geo", "-2", "-nt", "1", "-format", "msh22", "-o", "notched.msh"], work, "gmsh.log")
+        run([TOOLS["gmsh"], "notched.geo", "-2", "-nt", "1", "-format", "msh22", "-o", "notched.msh"], work, "gmsh.log")
         self.nodes, self.tris, self.sets = read_msh2(os.path.join(work, "notched.msh"))
 
     def solve(self, job, delta, plastic=False, increments=4, element="CPE6"):
@@ -220,7 +223,7 @@ class Mesh:
         self.element = element
         write_inp(os.path.join(self.work, job + ".inp"), self.nodes, self.tris, self.sets,
                   delta, plastic, increments, element)
-        run(["ccx", "-i", job], self.work, job + ".log")
+        run([TOOLS["ccx"], "-i", job], self.work, job + ".log")
         frd = read_frd(os.path.join(self.work, job + ".frd"))
         stress = frd["STRESS"]
         peeq = frd.get("PE", {})
@@ -404,13 +407,17 @@ def write_convergence(out, rows, args, delta_pl, kt_book):
                      ("dist_min", args.dist_min), ("dist_max", args.dist_max),
                      ("delta_elastic", args.delta_elastic), ("delta_plastic", f"{delta_pl:.6e}"),
                      ("increments", args.increments), ("element", args.element),
-                     ("gmsh", subprocess.run(["gmsh", "--version"], capture_output=True, text=True).stderr.strip()
-                      or subprocess.run(["gmsh", "--version"], capture_output=True, text=True).stdout.strip()),
+                     ("gmsh", gmsh_version()),
                      ("ccx", ccx_version())])
 
 
+def gmsh_version():
+    r = subprocess.run([TOOLS["gmsh"], "--version"], capture_output=True, text=True)
+    return (r.stdout + r.stderr).strip()
+
+
 def ccx_version():
-    r = subprocess.run(["ccx", "-v"], capture_output=True, text=True)
+    r = subprocess.run([TOOLS["ccx"], "-v"], capture_output=True, text=True)
     return " ".join((r.stdout + r.stderr).split()).replace("This is ", "")
 
 
@@ -437,9 +444,9 @@ EQUILIBRIUM_TOL = 0.01
 
 
 def check(args):
-    for tool in ("gmsh", "ccx"):
-        if not shutil.which(tool):
-            print(f"SKIP: {tool} not found (Debian: apt-get install calculix-ccx gmsh)")
+    for tool, path in TOOLS.items():
+        if not shutil.which(path):
+            print(f"SKIP: {tool} not found ({path}); Debian: apt-get install calculix-ccx gmsh (tools/setup.sh does)")
             return 77
     ref = args.check
     inputs = {r["key"]: r["value"] for r in read_csv(os.path.join(ref, "inputs.csv"))}
@@ -448,8 +455,7 @@ def check(args):
     args.far_ratio, args.dist_min, args.dist_max = (float(inputs[k]) for k in ("far_ratio", "dist_min", "dist_max"))
     args.delta_elastic, args.delta_plastic = float(inputs["delta_elastic"]), float(inputs["delta_plastic"])
     args.increments, args.element = int(inputs["increments"]), inputs.get("element", "CPE6")
-    print(f"stored: gmsh {inputs['gmsh']}, ccx {inputs['ccx']}; here: gmsh "
-          f"{subprocess.run(['gmsh', '--version'], capture_output=True, text=True).stderr.strip()}, ccx {ccx_version()}")
+    print(f"stored: gmsh {inputs['gmsh']}, ccx {inputs['ccx']}; here: gmsh {gmsh_version()}, ccx {ccx_version()}")
     with tempfile.TemporaryDirectory(prefix="notched-fe-") as work:
         rows, _, _, _ = compute(args, None, work)
     failed = 0
@@ -473,7 +479,7 @@ def check(args):
         failed += not ok
         print(f"{'ok  ' if ok else 'FAIL'} h_root={r['h_root_mm']:g} equilibrium: ligament resultant / reaction - 1 = "
               f"{r['equilibrium_rel']:.2e} (|.| <= {EQUILIBRIUM_TOL})")
-    print(f"{len(rows) * (len(FLOOR) + 2) - failed} passed, {failed} failed")
+    print(f"notched FE reference: {len(rows) * (len(FLOOR) + 2) - failed} checks within tolerance, {failed} outside")
     return 1 if failed else 0
 
 
@@ -494,10 +500,13 @@ def main():
     ap.add_argument("--increments", type=int, default=4, help="fixed increments of the elastic-plastic step")
     ap.add_argument("--plane-stress", action="store_true",
                     help="CPS6 instead of CPE6 (to compare with plane-stress handbook values)")
+    ap.add_argument("--gmsh", default="gmsh", help="the gmsh program")
+    ap.add_argument("--ccx", default="ccx", help="the CalculiX ccx program")
     ap.add_argument("--keep", metavar="DIR", help="keep the Gmsh/ccx files in DIR")
     args = ap.parse_args()
     args.meshes = [float(h) for h in args.meshes.split(",")]
     args.element = "CPS6" if args.plane_stress else "CPE6"
+    TOOLS.update(gmsh=args.gmsh, ccx=args.ccx)
     if args.check:
         sys.exit(check(args))
     if not args.out:

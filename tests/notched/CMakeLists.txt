@@ -1,0 +1,40 @@
+# The double-edge notched specimen's finite-element reference (decks/notched/fe-reference):
+# tools/fe/notched_reference.py meshes the two coarser meshes again (Gmsh), solves them (CalculiX,
+# plane strain, elastic and elastic-plastic) in a temporary directory and compares Kt, the von Mises
+# concentration, the reaction force, the yield-onset displacement and the plastic zone with the
+# stored values of the same meshes. Tolerance: each quantity's stored change from that mesh to the
+# finest (its discretisation error, what a re-mesh by another Gmsh version can move it by), at least
+# 0.5 % for Kt, 0.7 % for the von Mises ratios, 0.2 % for forces, a quarter root element for the
+# plastic zone; plus equilibrium (ligament resultant = reaction to 1 %). See the script's --check.
+# About 10 s on one core. Needs ccx and gmsh (Debian: calculix-ccx gmsh, in tools/setup.sh);
+# without them the test is reported as skipped.
+find_program(ADAPTSPH_FE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, as the script says
+find_program(ADAPTSPH_FE_PYTHON NAMES python3)
+find_program(ADAPTSPH_CCX ccx)
+find_program(ADAPTSPH_GMSH gmsh)
+
+if(ADAPTSPH_FE_PYTHON AND ADAPTSPH_CCX AND ADAPTSPH_GMSH)
+  message(STATUS "Notched FE reference test: ${ADAPTSPH_GMSH}, ${ADAPTSPH_CCX}")
+  add_test(NAME notched_fe_reference
+    COMMAND ${ADAPTSPH_FE_PYTHON} ${PROJECT_SOURCE_DIR}/tools/fe/notched_reference.py
+      --check ${PROJECT_SOURCE_DIR}/decks/notched/fe-reference --meshes 0.2,0.1
+      --gmsh ${ADAPTSPH_GMSH} --ccx ${ADAPTSPH_CCX})
+else()
+  set(missing "")
+  foreach(tool FE_PYTHON CCX GMSH)
+    if(NOT ADAPTSPH_${tool})
+      list(APPEND missing ${tool})
+    endif()
+  endforeach()
+  string(REPLACE "FE_PYTHON" "python3" missing "${missing}")
+  string(TOLOWER "${missing}" missing)
+  string(REPLACE ";" ", " missing "${missing}")
+  message(STATUS "Notched FE reference test: skipped, not found: ${missing} (Debian: apt-get install calculix-ccx gmsh)")
+  add_test(NAME notched_fe_reference
+    COMMAND sh -c "echo 'SKIP: not found: ${missing}; install the Debian packages calculix-ccx gmsh (tools/setup.sh)'; exit 77")
+endif()
+set_tests_properties(notched_fe_reference PROPERTIES
+  SKIP_RETURN_CODE 77
+  LABELS physics
+  ENVIRONMENT "OMP_NUM_THREADS=1"   # one core: the machine is shared
+  TIMEOUT 300)
