@@ -35,6 +35,12 @@ ROOT_R = WIDTH - ROOT_L             # right root x = 8.7
 NOTCH_T = ROOT_L                    # notch depth t = 1.3
 NET_WIDTH = ROOT_R - ROOT_L         # ligament d = 7.4
 
+def set_length(length):
+    """Another specimen length, notches still halfway (for comparisons with handbook values)."""
+    global LENGTH, Y_NOTCH
+    LENGTH, Y_NOTCH = length, length / 2
+
+
 # the programs, from PATH unless --gmsh / --ccx name them
 TOOLS = {"gmsh": "gmsh", "ccx": "ccx"}
 
@@ -49,18 +55,27 @@ YIELD = 711.0      # MPa, perfectly plastic von Mises
 PEEQ_PLASTIC = 1e-3 * YIELD / E_MOD
 
 
-def roark_kt(t, r, D):
-    """Kt (net section) for two opposite U-notches in a flat bar in tension: Peterson's chart
-    (Pilkey, Peterson's Stress Concentration Factors, chart 2.4) in the curve fit of Roark's
-    Formulas for Stress and Strain, table 17.1 case 1a, valid for 0.1 <= t/r <= 2 (plane stress)."""
-    q = t / r
-    s = math.sqrt(q)
-    c1 = 0.955 + 2.169 * s - 0.081 * q
-    c2 = -1.557 - 4.046 * s + 1.032 * q
-    c3 = 4.013 + 0.424 * s - 0.748 * q
-    c4 = -2.461 + 1.538 * s - 0.236 * q
+def peterson_kt(t, r, D):
+    """Kt (net section) for a flat tension bar with opposite U-shaped notches: the curve fit of
+    Peterson's Stress Concentration Factors (Pilkey, chart 2.4; from photoelastic data), for
+    0.1 <= t/r <= 2, plane stress."""
+    q, s = t / r, math.sqrt(t / r)
+    c = (0.955 + 2.169 * s - 0.081 * q, -1.557 - 4.046 * s + 1.032 * q,
+         4.013 + 0.424 * s - 0.748 * q, -2.461 + 1.538 * s - 0.236 * q)
     x = 2 * t / D
-    return c1 + c2 * x + c3 * x ** 2 + c4 * x ** 3
+    return sum(ci * x ** i for i, ci in enumerate(c))
+
+
+def roark_kt(t, r, D):
+    """The same from Roark's Formulas for Stress and Strain, table 17.1 case 2a (two U-notches,
+    axial tension), 0.1 <= h/r <= 2. At t = r it agrees to 0.3 % with Peterson's series for
+    opposite semicircular notches, 3.065 - 3.472x + 1.009x^2 + 0.405x^3; the U-notch fit above is
+    7 % lower there. (Coefficients as transcribed; check them against the books.)"""
+    q, s = t / r, math.sqrt(t / r)
+    c = (0.850 + 2.628 * s - 0.413 * q, -1.119 - 4.826 * s + 2.575 * q,
+         3.563 - 0.514 * s - 2.402 * q, -2.294 + 2.713 * s + 0.240 * q)
+    x = 2 * t / D
+    return sum(ci * x ** i for i, ci in enumerate(c))
 
 
 # --- geometry and mesh --------------------------------------------------------------------------
@@ -345,7 +360,7 @@ def compute(args, out, work):
     finest = meshes[-1][1]
     delta_yield = args.delta_elastic * YIELD / finest.vm_max
     delta_pl = args.delta_plastic if args.delta_plastic else args.onset_factor * delta_yield
-    kt_book = roark_kt(NOTCH_T, NOTCH_R, WIDTH)
+    kt_book = (peterson_kt(NOTCH_T, NOTCH_R, WIDTH), roark_kt(NOTCH_T, NOTCH_R, WIDTH))
     for i, (m, el, t_el) in enumerate(meshes):
         t0 = time.time()
         pl = m.solve("plastic", delta_pl, plastic=True, increments=args.increments, element=args.element)
@@ -364,7 +379,8 @@ def compute(args, out, work):
         })
         if i == len(meshes) - 1 and out:
             common = [("delta_yield_onset", f"{delta_yield:.6e}", "mm (finest mesh: delta_elastic * 711 / von_mises_max)"),
-                      ("Kt_peterson_roark", f"{kt_book:.4f}", "opposite U-notches, t/r=0.867, 2t/D=0.26, plane stress")]
+                      ("Kt_peterson_chart_2_4", f"{kt_book[0]:.4f}", "opposite U-notches, t/r=0.867, 2t/D=0.26, plane stress"),
+                      ("Kt_roark_table_17_1_2a", f"{kt_book[1]:.4f}", "the same, Roark's fit")]
             el.write(os.path.join(out, "elastic"), common + [
                 ("sigma_net_at_yield_onset", f"{el.sigma_net * YIELD / el.vm_max:.4f}", "MPa")])
             pl.write(os.path.join(out, "plastic"), common + [
@@ -406,7 +422,7 @@ def write_convergence(out, rows, args, delta_pl, kt_book):
         w.writerows([("meshes", ",".join(f"{h:g}" for h in args.meshes)), ("far_ratio", args.far_ratio),
                      ("dist_min", args.dist_min), ("dist_max", args.dist_max),
                      ("delta_elastic", args.delta_elastic), ("delta_plastic", f"{delta_pl:.6e}"),
-                     ("increments", args.increments), ("element", args.element),
+                     ("increments", args.increments), ("element", args.element), ("length", LENGTH),
                      ("gmsh", gmsh_version()),
                      ("ccx", ccx_version())])
 
@@ -455,6 +471,7 @@ def check(args):
     args.far_ratio, args.dist_min, args.dist_max = (float(inputs[k]) for k in ("far_ratio", "dist_min", "dist_max"))
     args.delta_elastic, args.delta_plastic = float(inputs["delta_elastic"]), float(inputs["delta_plastic"])
     args.increments, args.element = int(inputs["increments"]), inputs.get("element", "CPE6")
+    set_length(float(inputs.get("length", LENGTH)))
     print(f"stored: gmsh {inputs['gmsh']}, ccx {inputs['ccx']}; here: gmsh {gmsh_version()}, ccx {ccx_version()}")
     with tempfile.TemporaryDirectory(prefix="notched-fe-") as work:
         rows, _, _, _ = compute(args, None, work)
@@ -500,6 +517,8 @@ def main():
     ap.add_argument("--increments", type=int, default=4, help="fixed increments of the elastic-plastic step")
     ap.add_argument("--plane-stress", action="store_true",
                     help="CPS6 instead of CPE6 (to compare with plane-stress handbook values)")
+    ap.add_argument("--length", type=float, default=LENGTH,
+                    help="specimen length, mm (the handbook comparison uses a long bar, clamps far away)")
     ap.add_argument("--gmsh", default="gmsh", help="the gmsh program")
     ap.add_argument("--ccx", default="ccx", help="the CalculiX ccx program")
     ap.add_argument("--keep", metavar="DIR", help="keep the Gmsh/ccx files in DIR")
@@ -507,6 +526,7 @@ def main():
     args.meshes = [float(h) for h in args.meshes.split(",")]
     args.element = "CPS6" if args.plane_stress else "CPE6"
     TOOLS.update(gmsh=args.gmsh, ccx=args.ccx)
+    set_length(args.length)
     if args.check:
         sys.exit(check(args))
     if not args.out:
@@ -524,7 +544,7 @@ def main():
               f"delta_yield={r['delta_yield_mm']:.4e} mm, plastic zone {r['plastic_zone_mm']:.4f} mm "
               f"[{r['seconds']:.1f} s]")
     print(f"delta_yield (finest) {delta_yield:.4e} mm, elastic-plastic delta {delta_pl:.4e} mm, "
-          f"Kt Peterson/Roark {kt_book:.4f}")
+          f"handbook Kt: Peterson chart 2.4 {kt_book[0]:.4f}, Roark 17.1-2a {kt_book[1]:.4f}")
 
 
 if __name__ == "__main__":
