@@ -38,3 +38,16 @@ set_tests_properties(notched_fe_reference PROPERTIES
   LABELS physics
   ENVIRONMENT "OMP_NUM_THREADS=1"   # one core: the machine is shared
   TIMEOUT 300)
+
+# The SPH runs of the notched deck through the executable: where refinement starts (paper Fig. 8)
+# and the field's symmetry per split pattern. Runs of about 10 s each.
+add_executable(notched_tests test_notched.cpp)
+target_link_libraries(notched_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(notched_tests PRIVATE
+  ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
+add_dependencies(notched_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators
+  adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_adaptivity)
+gtest_discover_tests(notched_tests
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 40
+  DISCOVERY_TIMEOUT 60)
