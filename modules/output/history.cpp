@@ -1,6 +1,8 @@
 // output/history: a CSV time history of global quantities, one row per output time: time, step,
 // particle count, mass, linear and angular momentum, kinetic and internal energy, the largest von
 // Mises stress, and every monitor a module publishes (a grip's force and displacement).
+#include "reduction.hpp"
+
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -20,7 +22,8 @@ class History : public Module {
         file_(a.params.has("file") ? a.params.string("file") : a.block_name + ".csv"),
         reduction_text_(a.params.names("reductions")),
         reductions_where_(a.params.where("reductions")) {
-    for (const auto& text : reduction_text_) reductions_.push_back(parse_reduction(text));
+    for (const auto& text : reduction_text_)
+      reductions_.push_back(output::parse_reduction(text, kReductions, reductions_where_));
   }
 
   // The reductions' fields, which the deck names, are looked up by name (resolve(), reduce()).
@@ -34,7 +37,7 @@ class History : public Module {
   }
 
   void setup(Simulation& sim) override {
-    for (auto& r : reductions_) resolve(r, sim.particles);
+    for (auto& r : reductions_) output::resolve_reduction(r, sim.particles, kReductions, reductions_where_);
     resolved_ = true;
     path_ = sim.output_directory() / file_;
     out_.open(path_);
@@ -125,7 +128,7 @@ class History : public Module {
       auto it = sim.monitors.find(name);
       put(it == sim.monitors.end() ? 0.0 : it->second);
     }
-    for (const auto& r : reductions_) put(reduce(r, p));
+    for (const auto& r : reductions_) put(output::reduce(r, p));
     out_ << '\n';
     out_.flush();  // a run that stops early keeps every row written
     last_step_ = sim.step;
@@ -143,105 +146,11 @@ class History : public Module {
   long long last_step_ = -1;
   std::vector<std::string> monitors_;
 
-  // A user-defined reduction over a particle group: "op:field:group", op one of sum, mean, min,
-  // max; the field a scalar, or a component such as velocity_x or stress_xy. An optional fourth
-  // part keeps only the particles where a field is above or below a value:
-  // "max:position_z:rod:plastic_strain>0.01" is the top of the rod's plastic zone.
-  struct Reduction {
-    std::string text, op, group_name;
-    FieldComponent value;
-    int group = -1;
-    bool filtered = false;
-    FieldComponent filter;
-    bool above = true;
-    double threshold = 0;
-  };
   std::vector<std::string> reduction_text_;
   SourceLocation reductions_where_;
-  std::vector<Reduction> reductions_;
+  std::vector<output::Reduction> reductions_;
   bool resolved_ = false;
-
-  InputError reduction_error(const std::string& text, const std::string& why, std::vector<std::string> notes = {}) const {
-    return InputError(reductions_where_, "[Outputs] 'reductions': '" + text + "': " + why, std::move(notes));
-  }
-
-  // The form of a reduction, checked with the deck; its fields and group are resolved at setup.
-  Reduction parse_reduction(const std::string& text) const {
-    std::vector<std::string> parts;
-    for (std::size_t start = 0;;) {
-      std::size_t colon = text.find(':', start);
-      parts.push_back(text.substr(start, colon - start));
-      if (colon == std::string::npos) break;
-      start = colon + 1;
-    }
-    if (parts.size() < 3 || parts.size() > 4)
-      throw reduction_error(text, "write op:field:group or op:field:group:field>value, e.g. mean:velocity_x:grip");
-    Reduction r;
-    r.text = text;
-    r.op = parts[0];
-    r.value.field = parts[1];
-    r.group_name = parts[2];
-    const std::vector<std::string> ops = {"sum", "mean", "min", "max"};
-    if (std::find(ops.begin(), ops.end(), r.op) == ops.end())
-      throw reduction_error(text, "unknown operation '" + r.op + "'", {suggestion_note(r.op, ops, "operations")});
-    if (parts.size() == 4) {
-      const std::string& cond = parts[3];
-      std::size_t rel = cond.find_first_of("<>");
-      std::size_t used = 0;
-      try {
-        if (rel != std::string::npos) r.threshold = std::stod(cond.substr(rel + 1), &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (rel == std::string::npos || rel == 0 || used == 0 || used != cond.size() - rel - 1)
-        throw reduction_error(text, "the filter '" + cond + "' is not field>value or field<value, e.g. plastic_strain>0.01");
-      r.filtered = true;
-      r.filter.field = cond.substr(0, rel);
-      r.above = cond[rel] == '>';
-    }
-    return r;
-  }
-
-  void resolve(Reduction& r, const Particles& p) const {
-    r.group = p.find_group(r.group_name);
-    if (r.group < 0)
-      throw reduction_error(r.text, "there is no particle group '" + r.group_name + "'",
-                            {suggestion_note(r.group_name, p.group_names(), "groups")});
-    r.value = resolve_field(r.value.field, r.text, p);
-    if (r.filtered) r.filter = resolve_field(r.filter.field, r.text, p);
-  }
-
-  FieldComponent resolve_field(const std::string& name, const std::string& text, const Particles& p) const {
-    try {
-      return find_component(p, name);
-    } catch (const std::invalid_argument& e) {
-      throw reduction_error(text, e.what(), {"fields: " + join(p.field_names()) + "; components as velocity_x, stress_xy"});
-    }
-  }
-
-  // A reduction over no particle (an empty group, nothing passing the filter) writes 0.
-  static double reduce(const Reduction& r, const Particles& p) {
-    const FieldArray& f = p.field(r.value.field);
-    const FieldArray* g = r.filtered ? &p.field(r.filter.field) : nullptr;
-    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.group[i] != r.group) continue;
-      if (g) {
-        double c = g->at(i)[r.filter.component];
-        if (r.above ? !(c > r.threshold) : !(c < r.threshold)) continue;
-      }
-      double v = f.at(i)[r.value.component];
-      sum += v;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-      ++count;
-    }
-    if (count == 0) return 0.0;
-    if (r.op == "sum") return sum;
-    if (r.op == "mean") return sum / static_cast<double>(count);
-    return r.op == "min" ? lo : hi;
-  }
+  static constexpr const char* kReductions = "[Outputs] 'reductions'";
 };
 
 }  // namespace

@@ -36,7 +36,8 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-const std::string kQuickstart = std::string(ADAPTSPH_SOURCE_DIR) + "/decks/quickstart.deck";
+// A small, fast deck (free particles under gravity) for the command-line behaviour.
+const std::string kSimpleDeck = std::string(ADAPTSPH_SOURCE_DIR) + "/decks/verification/thrown-block.deck";
 
 }  // namespace
 
@@ -68,14 +69,14 @@ TEST(Cli, DescribeShowsEveryParameter) {
 }
 
 TEST(Cli, CheckAcceptsTheQuickstartDeck) {
-  Result r = sh("check " + kQuickstart);
+  Result r = sh("check " + kSimpleDeck);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("ok"), std::string::npos);
 }
 
 TEST(Cli, OverridesChangeTheRunWithoutEditingTheDeck) {
   fs::path out = temp_dir("override");
-  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+  Result r = sh("run " + kSimpleDeck + " Problem/output_directory=" + out.string() +
                 " Problem/end_time=0.1s Outputs/particles/interval=50ms");
   ASSERT_EQ(r.status, 0) << r.output;
   std::string pvd = read(out / "particles.pvd");
@@ -94,7 +95,7 @@ TEST(Cli, OverridesChangeTheRunWithoutEditingTheDeck) {
 // end time (test_progress.cpp has the throttling).
 TEST(Cli, RunIntoAPipeShowsProgressLines) {
   fs::path out = temp_dir("progress");
-  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+  Result r = sh("run " + kSimpleDeck + " Problem/output_directory=" + out.string() +
                 " Problem/end_time=0.1s Outputs/particles/interval=50ms");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\nstep 0, t = 0 s (0.0 %), 500 particles\n"), std::string::npos) << r.output;
@@ -111,16 +112,16 @@ TEST(Cli, RunIntoAPipeShowsProgressLines) {
 TEST(Cli, AKilledRunHasWrittenItsLogSoFar) {
   fs::path out = temp_dir("killed");
   // About 1e8 steps: it runs until killed, 3 s in.
-  Result r = sh_raw("timeout -s KILL 3 " + std::string(ADAPTSPH_EXE) + " run " + kQuickstart +
+  Result r = sh_raw("timeout -s KILL 3 " + std::string(ADAPTSPH_EXE) + " run " + kSimpleDeck +
                     " Problem/output_directory=" + out.string() + " Problem/end_time=1e5s Outputs/particles/interval=1e5s");
   EXPECT_NE(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("Running 'quickstart': 500 particles, 2D"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Running 'thrown-block': 500 particles, 2D"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("step 0, t = 0 s (0.0 %), 500 particles"), std::string::npos) << r.output;
   fs::remove_all(out);
 }
 
 TEST(Cli, BadOverrideIsAnInputError) {
-  Result r = sh("check " + kQuickstart + " Outputs/partcles/interval=1ms");
+  Result r = sh("check " + kSimpleDeck + " Outputs/partcles/interval=1ms");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("<command line, override 1>:1:9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("did you mean 'particles'"), std::string::npos) << r.output;
@@ -129,7 +130,7 @@ TEST(Cli, BadOverrideIsAnInputError) {
 TEST(Cli, UnstableRunStopsWithDiagnosisAndKeepsOutput) {
   fs::path out = temp_dir("unstable");
   // A velocity near the largest double overflows the position within a few steps.
-  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+  Result r = sh("run " + kSimpleDeck + " Problem/output_directory=" + out.string() +
                 " \"Conditions/throw/velocity=1e307, 0\" Integrator/dt=1e3s Problem/end_time=1e5s");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("non-finite position"), std::string::npos) << r.output;
@@ -154,7 +155,7 @@ TEST(Cli, UnknownOptionNamesTheNearestOptionOfThatCommand) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("unknown option '--center' for 'pattern'; did you mean '--centre'?"), std::string::npos)
       << r.output;
-  Result path = sh("check " + kQuickstart + " --modul-path /tmp");
+  Result path = sh("check " + kSimpleDeck + " --modul-path /tmp");
   EXPECT_EQ(path.status, 1) << path.output;
   EXPECT_NE(path.output.find("unknown option '--modul-path' for 'check'; did you mean '--module-path'?"),
             std::string::npos)
@@ -219,7 +220,7 @@ TEST(Cli, DocsMatchTheCommittedReference) {
 // the exception outlives the module library that threw it.
 TEST(Cli, ModuleErrorDuringSetupIsAnInputError) {
   fs::path out = temp_dir("setup-error");
-  Result r = sh("run " + kQuickstart + " Problem/output_directory=" + out.string() +
+  Result r = sh("run " + kSimpleDeck + " Problem/output_directory=" + out.string() +
                 " \"Outputs/particles/fields=velocity no_such_field\"");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("this scene has no particle field 'no_such_field'"), std::string::npos) << r.output;
@@ -311,6 +312,47 @@ TEST(Cli, HistoryReductionsOverAGroup) {
   fs::remove_all(dir);
 }
 
+// output/summary: the line at the end of the run, a reduction in the deck's unit against a
+// reference (the ballistic solution: mean v_y = v0 - g t = 1.019 m/s at t = 0.1 s, printed in mm/s),
+// after the timing table; its mistakes are input errors with their place in the deck.
+TEST(Cli, SummaryLineAgainstAReference) {
+  fs::path dir = temp_dir("summary");
+  std::string deck = kThrownBlock;
+  deck.insert(deck.find("[Outputs]\n") + 10, R"(  [rise]
+    type = summary
+    of = 'mean:velocity_y:block'
+    label = 'mean rise speed'
+    unit = mm/s
+    reference = '1000 mm/s'
+    reference_label = 'a guess'
+  []
+)");
+  std::ofstream(dir / "s.deck") << deck;
+  const std::string run = "run " + (dir / "s.deck").string() + " Problem/output_directory=" + (dir / "out").string();
+  Result r = sh(run);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("mean rise speed: 1019 mm/s; reference 1000 mm/s (a guess), error +1.9 %\n"), std::string::npos)
+      << r.output;
+  EXPECT_LT(r.output.find("Wall time per stage"), r.output.find("mean rise speed")) << r.output;
+  EXPECT_NE(r.output.find("Finished: 100 steps to t = 0.1 s in"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wall time; 8 particles\n"), std::string::npos) << r.output;  // no adaptivity: no counters
+
+  Result unit = sh(run + " Outputs/rise/unit=furlong");
+  EXPECT_EQ(unit.status, 1) << unit.output;
+  EXPECT_NE(unit.output.find("<command line, override 2>:1:"), std::string::npos) << unit.output;  // where it was set
+  EXPECT_NE(unit.output.find("'unit': 'furlong' is not a unit"), std::string::npos) << unit.output;
+  Result dimension = sh(run + " 'Outputs/rise/reference=2 s'");
+  EXPECT_EQ(dimension.status, 1) << dimension.output;
+  EXPECT_NE(dimension.output.find("'reference': is a time, but 'unit' mm/s is a velocity"), std::string::npos)
+      << dimension.output;
+  Result group = sh(run + " Outputs/rise/of=max:velocity_y:blok");
+  EXPECT_EQ(group.status, 1) << group.output;
+  EXPECT_NE(group.output.find("[Outputs/rise] 'of': 'max:velocity_y:blok': there is no particle group 'blok'"),
+            std::string::npos)
+      << group.output;
+  fs::remove_all(dir);
+}
+
 // A small steel block (50 particles) with the SPH scheme: Poisson's ratio nu sets the sound speed
 // and so the CFL step, end time 10 ms.
 std::string steel_block(double nu, const std::string& integrator = "  type = leapfrog\n") {
@@ -389,11 +431,11 @@ TEST(Cli, CheckWarnsWhenTheTimeStepMakesTheRunVeryLong) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 
   // A fixed step and a huge end time: the integrator is what limits.
-  Result huge = sh("check " + kQuickstart + " Problem/end_time=1e4s" + out);
+  Result huge = sh("check " + kSimpleDeck + " Problem/end_time=1e4s" + out);
   EXPECT_EQ(huge.status, 0) << huge.output;
   EXPECT_NE(huge.output.find("about 1e+07 time steps and 5e+09 particle-steps"), std::string::npos) << huge.output;
   EXPECT_NE(huge.output.find("limited by integrator/leapfrog [Integrator]"), std::string::npos) << huge.output;
-  Result capped = sh("check " + kQuickstart + " Problem/end_time=1e4s Problem/max_steps=1000" + out);
+  Result capped = sh("check " + kSimpleDeck + " Problem/end_time=1e4s Problem/max_steps=1000" + out);
   EXPECT_EQ(capped.status, 0) << capped.output;
   EXPECT_NE(capped.output.find("1e+03 steps to Problem/max_steps"), std::string::npos) << capped.output;
   EXPECT_EQ(capped.output.find("warning"), std::string::npos) << capped.output;

@@ -40,7 +40,7 @@ set_tests_properties(notched_fe_reference PROPERTIES
   TIMEOUT 300)
 
 # The SPH runs of the notched deck through the executable: where refinement starts (paper Fig. 8)
-# and the field's symmetry per split pattern. Runs of about 10 s each.
+# and the field's symmetry per split pattern. Runs of about 10 s each; the yield onset (plastic deck) about 40 s.
 add_executable(notched_tests test_notched.cpp)
 target_link_libraries(notched_tests PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_definitions(notched_tests PRIVATE
@@ -51,3 +51,27 @@ add_dependencies(notched_tests adaptsph adaptsph_geometry adaptsph_conditions ad
 gtest_discover_tests(notched_tests
   PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1" LABELS physics TIMEOUT 300 COST 40
   DISCOVERY_TIMEOUT 60)
+
+# The paper's adaptive model against FE (issue: the peak root stress and the stress concentration
+# factor within a stated tolerance of FE, and at least as close as the uniform lattice it refines):
+# notched-vs-fe.study runs the two cases (about 20 s on one core), notched_compare.py --check
+# compares them with the stored CalculiX result (its tolerances and where they come from are at the
+# top of the script). Needs Debian's python3 with python3-vtk9 (libvtk9-dev brings it) for the .vtp files.
+execute_process(COMMAND ${ADAPTSPH_FE_PYTHON} -c "import numpy, vtkmodules.vtkIOXML"
+                RESULT_VARIABLE notched_python_rc OUTPUT_QUIET ERROR_QUIET)
+if(ADAPTSPH_FE_PYTHON AND notched_python_rc EQUAL 0)
+  add_test(NAME notched_vs_fe_runs
+    COMMAND $<TARGET_FILE:adaptsph> study ${CMAKE_CURRENT_SOURCE_DIR}/notched-vs-fe.study
+      -o ${CMAKE_CURRENT_BINARY_DIR}/notched-vs-fe -j 1)
+  set_tests_properties(notched_vs_fe_runs PROPERTIES
+    FIXTURES_SETUP notched_vs_fe LABELS physics TIMEOUT 600 COST 40
+    ENVIRONMENT "${ADAPTSPH_TEST_ENV};OMP_NUM_THREADS=1")
+  add_test(NAME notched_vs_fe
+    COMMAND ${ADAPTSPH_FE_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot/notched_compare.py
+      ${CMAKE_CURRENT_BINARY_DIR}/notched-vs-fe --check)
+  set_tests_properties(notched_vs_fe PROPERTIES FIXTURES_REQUIRED notched_vs_fe LABELS physics TIMEOUT 120)
+else()
+  add_test(NAME notched_vs_fe
+    COMMAND sh -c "echo 'SKIP: needs python3 with numpy and vtkmodules (Debian: python3-vtk9)'; exit 77")
+  set_tests_properties(notched_vs_fe PROPERTIES SKIP_RETURN_CODE 77 LABELS physics)
+endif()

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 
 using namespace adaptsph::testing;
 
@@ -98,6 +100,59 @@ TEST(Notched, TheFieldIsSymmetricForTheSymmetricPatternsAndTheTriangularOneIsMea
   EXPECT_LT(difference(hexagonal.lower, hexagonal.upper), 1e-9);
   EXPECT_LT(difference(triangular.left, triangular.right), 1e-9);
   EXPECT_GT(difference(triangular.lower, triangular.upper), 1e-6);
+}
+
+// The elastic-plastic deck (plastic = 1): yield starts at the notch roots at the grip displacement
+// the CalculiX reference gives (fe-reference/elastic/summary.csv, delta_yield_onset = 0.01818 mm,
+// its own error 0.1 %). The paper's adaptive model refined above 400 MPa (a little over half the
+// yield stress, so the roots are refined before they yield) is measured 6.9 % late and the uniform
+// lattice it refines 15 % late; the tolerance, 10 %, was set after seeing them: the lattice's
+// stiffness error (sigma_net 5 % low at this spacing) and its peak stress error (2.4 %) add up
+// to about that. The adaptive model must also be the closer of the two.
+double fe_yield_onset() {
+  std::ifstream in(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/notched/fe-reference/elastic/summary.csv");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("delta_yield_onset,", 0) == 0) return std::stod(line.substr(line.find(',') + 1)) * 1e-3;
+  ADD_FAILURE() << "no delta_yield_onset in the FE summary";
+  return NAN;
+}
+
+struct YieldOnset {
+  double delta = NAN, x_min = NAN, x_max = NAN, y_min = NAN, y_max = NAN;
+};
+YieldOnset yield_onset(const std::string& tag, const std::string& args) {
+  const std::string where = "min:position_x:specimen:plastic_strain>0 max:position_x:specimen:plastic_strain>0 "
+                            "min:position_y:specimen:plastic_strain>0 max:position_y:specimen:plastic_strain>0";
+  DeckRun r = run_deck(kDeck, tag,
+                       "plastic=1 stretch=0.0215mm " + args + " Outputs/particles/interval=1s Outputs/history/every=5 "
+                       "'Outputs/history/reductions=max:plastic_strain:specimen " + where + "'");
+  EXPECT_EQ(r.status, 0) << r.log;
+  Table h = read_csv(r.out / "history.csv");
+  for (std::size_t k = 0; k < h.rows.size(); ++k)
+    if (h.at(k, "max:plastic_strain:specimen") > 0)
+      return {h.at(k, "time") * 0.5 /* v0, m/s */, h.at(k, "min:position_x:specimen:plastic_strain>0"),
+              h.at(k, "max:position_x:specimen:plastic_strain>0"), h.at(k, "min:position_y:specimen:plastic_strain>0"),
+              h.at(k, "max:position_y:specimen:plastic_strain>0")};
+  ADD_FAILURE() << tag << ": nothing yielded";
+  return {};
+}
+
+TEST(Notched, YieldStartsAtTheRootsAtTheFiniteElementOnset) {
+  const double fe = fe_yield_onset();
+  const YieldOnset adaptive = yield_onset("notched-yield-adaptive", "threshold=400MPa");
+  const YieldOnset uniform = yield_onset("notched-yield-uniform", "adaptive=0");
+  for (const auto& [name, o] : {std::pair{"adaptive", adaptive}, std::pair{"uniform", uniform}})
+    std::printf("[ measured ] %s: first yield at a grip displacement of %.4g mm (FE %.4g mm, %+.1f %%), x %.3f..%.3f mm, "
+                "y %.3f..%.3f mm\n",
+                name, o.delta * 1e3, fe * 1e3, 100 * (o.delta / fe - 1), o.x_min * 1e3, o.x_max * 1e3, o.y_min * 1e3,
+                o.y_max * 1e3);
+  EXPECT_LT(std::abs(adaptive.delta / fe - 1), 0.10);
+  EXPECT_LT(std::abs(adaptive.delta / fe - 1), std::abs(uniform.delta / fe - 1));
+  // At both roots (within 1.5 lattice spacings, as where refinement starts), and only there.
+  EXPECT_LT(std::abs(adaptive.x_min - kRoot), 1.5 * kDx) << adaptive.x_min;
+  EXPECT_LT(std::abs(adaptive.x_max - (kW - kRoot)), 1.5 * kDx) << adaptive.x_max;
+  EXPECT_LT(std::abs(adaptive.y_min - kL / 2), 1.5 * kDx) << adaptive.y_min;
+  EXPECT_LT(std::abs(adaptive.y_max - kL / 2), 1.5 * kDx) << adaptive.y_max;
 }
 
 }  // namespace

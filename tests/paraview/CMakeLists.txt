@@ -1,6 +1,6 @@
 # A run's output opened with ParaView the way a user would: pvbatch runs check_pvd.py
 # (paraview.simple, PVDReader, UpdatePipeline per time step, servermanager.Fetch) on the .pvd the
-# quickstart deck writes, and checks time steps, array names, point count and values.
+# thrown-block deck (decks/verification) writes, and checks time steps, array names, point count and values.
 #
 # Needs pvbatch with ParaView's Python package (Debian: paraview python3-paraview). On Debian 12,
 # python3-paraview conflicts with python3-vtk9, which libvtk9-dev (needed to build AdaptSPH)
@@ -45,19 +45,19 @@ if(NOT ADAPTSPH_PVBATCH_WORKS)
 endif()
 message(STATUS "ParaView test: pvbatch ${PVBATCH}")
 
-add_test(NAME paraview_quickstart_pvd
+add_test(NAME paraview_thrown_block_pvd
   COMMAND ${CMAKE_COMMAND}
     -DADAPTSPH_EXE=$<TARGET_FILE:adaptsph>
     -DPVBATCH=${PVBATCH}
-    -DDECK=${PROJECT_SOURCE_DIR}/decks/quickstart.deck
+    -DDECK=${PROJECT_SOURCE_DIR}/decks/verification/thrown-block.deck
     -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/check_pvd.py
-    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/quickstart-output
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/thrown-block-output
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
 set(pv_test_env ${ADAPTSPH_TEST_ENV})
 if(pv_env)
   list(APPEND pv_test_env "${pv_env}")
 endif()
-set_tests_properties(paraview_quickstart_pvd PROPERTIES
+set_tests_properties(paraview_thrown_block_pvd PROPERTIES
   LABELS paraview
   ENVIRONMENT "${pv_test_env}"
   ENVIRONMENT_MODIFICATION "DISPLAY=unset:"  # as on a headless machine

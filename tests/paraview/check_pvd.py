@@ -1,6 +1,6 @@
 # Opens an AdaptSPH .pvd collection in ParaView the way a user would (run with pvbatch) and checks
 # it: time steps, point-data array names, number of points, and values of the ballistic
-# quickstart run (no particle interaction, uniform gravity, leapfrog: exact to round-off).
+# thrown-block run (no particle interaction, uniform gravity, leapfrog: exact to round-off).
 #
 #   pvbatch --force-offscreen-rendering check_pvd.py --pvd out/particles.pvd --end-time 0.1 ...
 #   pvbatch check_pvd.py --probe      # only checks that paraview.simple imports

@@ -1,4 +1,4 @@
-# Runs the quickstart deck with a short end time, then checks its .pvd in pvbatch.
+# Runs the thrown-block deck (decks/verification) with a short end time, then checks its .pvd in pvbatch.
 # -DADAPTSPH_EXE -DPVBATCH -DDECK -DSCRIPT -DOUT
 set(end_time 0.1)     # s
 set(interval 0.02)    # s

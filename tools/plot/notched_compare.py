@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The notched specimen's runs against the finite-element reference (decks/notched/fe-reference).
 
-usage: notched_compare.py STUDY_DIR [--fe DIR]
+usage: notched_compare.py STUDY_DIR [--fe DIR] [--check]
 
 For every case of an `adaptsph study decks/notched/notched.study` (STUDY_DIR/study.csv gives the
 cases, their wall time and particles): sigma_yy and von Mises along the ligament row, over the
@@ -13,7 +13,14 @@ do not depend on it). Writes STUDY_DIR/notched-compare.csv and notched-compare.p
   root_error      |Kt_root - Kt_fe_there| / Kt_fe_there
   ligament_error  RMS over the row of (sigma_yy / sigma_net - FE) / Kt_fe (the FE root value)
   vm_ligament_error  the same for von Mises
+  Kt              the peak sigma_yy / sigma_net along the row (the net-section stress
+                  concentration factor); Kt_error against FE's Kt (its root value)
+  Kvm             the peak von Mises / sigma_net along the row; Kvm_error against FE's
   sigma_net_error  the net-section stress against FE's at the same grip displacement (stiffness)
+
+--check: exit 1 unless every adaptive case is within the tolerances below of FE and at least as
+close to FE as the uniform case on its parent lattice (the same spacing): Kt and Kvm within
+TOLERANCE_PEAK, the ligament error under TOLERANCE_LIGAMENT.
 """
 import argparse
 import csv
@@ -23,6 +30,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import notched_profile  # noqa: E402
+
+# Tolerances of --check. They are set from the measured errors of the uniform 0.233 mm lattice
+# (Kt 2.4 %, Kvm 2.4 %, ligament 7.1 %), after seeing them: an adaptive run on that lattice must not
+# be worse than it, and these bounds leave room for the tie. The FE reference's own error is 0.06 %
+# for Kt and 0.1 % for Kvm (decks/notched/fe-reference/README.md).
+TOLERANCE_PEAK = 0.05
+TOLERANCE_LIGAMENT = 0.08
 
 FE_DEFAULT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "decks", "notched",
                           "fe-reference", "elastic")
@@ -42,7 +56,7 @@ def fe_reference(directory):
     vm = [float(r["von_mises_MPa"]) / s_net for r in rows]
     # per unit grip displacement, to compare stiffness (MPa per mm)
     net_per_delta = s_net / float(summary["delta"])
-    return x, syy, vm, float(summary["Kt"]), net_per_delta
+    return x, syy, vm, float(summary["Kt"]), net_per_delta, float(summary["Kvm"])
 
 
 def interpolate(xs, ys, x):
@@ -59,7 +73,7 @@ def interpolate(xs, ys, x):
 
 
 def compare(case_output, fe, stretch_mm):
-    fx, fsyy, fvm, kt_fe, net_per_delta = fe
+    fx, fsyy, fvm, kt_fe, net_per_delta, kvm_fe = fe
     x, vm, syy = notched_profile.ligament_profile(case_output)
     s_net = notched_profile.net_stress(case_output)
     x_mm = x * 1e3
@@ -74,8 +88,38 @@ def compare(case_output, fe, stretch_mm):
         "root_error": abs(kt_root - kt_there) / kt_there,
         "ligament_error": math.sqrt(sum(e * e for e in e_syy) / len(e_syy)) / kt_fe,
         "vm_ligament_error": math.sqrt(sum(e * e for e in e_vm) / len(e_vm)) / kt_fe,
+        "Kt": max(syy) / s_net,
+        "Kt_error": abs(max(syy) / s_net - kt_fe) / kt_fe,
+        "Kvm": max(vm) / s_net,
+        "Kvm_error": abs(max(vm) / s_net - kvm_fe) / kvm_fe,
         "sigma_net_error": abs(s_net / 1e6 - net_per_delta * stretch_mm) / (net_per_delta * stretch_mm),
     }
+
+
+def check(results):
+    """The failures of --check, printed; 0 when there are none."""
+    failures = []
+    adaptive = [r for r in results if r["kind"] == "adaptive"]
+    if not adaptive:
+        failures.append("no adaptive case to check")
+    for r in adaptive:
+        parents = [u for u in results if u["kind"] == "uniform" and abs(u["spacing_m"] - r["spacing_m"]) < 1e-12]
+        if not parents:
+            failures.append(f"{r['case']}: no uniform case with its spacing {r['spacing_m']:.4g} m to compare with")
+        for key, tolerance in (("Kt_error", TOLERANCE_PEAK), ("Kvm_error", TOLERANCE_PEAK),
+                               ("ligament_error", TOLERANCE_LIGAMENT)):
+            if not r[key] <= tolerance:
+                failures.append(f"{r['case']}: {key} {100 * r[key]:.2f} % is above {100 * tolerance:.0f} %")
+            for u in parents:
+                if not r[key] <= u[key]:
+                    failures.append(f"{r['case']}: {key} {100 * r[key]:.2f} % is worse than the uniform "
+                                    f"{u['case']}'s {100 * u[key]:.2f} %")
+    for f in failures:
+        print("FAIL:", f)
+    if not failures:
+        print(f"check passed: {len(adaptive)} adaptive case(s) within Kt/Kvm {100 * TOLERANCE_PEAK:.0f} % and "
+              f"ligament {100 * TOLERANCE_LIGAMENT:.0f} % of FE, and no worse than their uniform lattice")
+    return 1 if failures else 0
 
 
 def main():
@@ -83,6 +127,7 @@ def main():
     ap.add_argument("study")
     ap.add_argument("--fe", default=FE_DEFAULT)
     ap.add_argument("--stretch-mm", type=float, default=0.01, help="the grip displacement of the runs")
+    ap.add_argument("--check", action="store_true", help="exit 1 unless the adaptive cases pass (see above)")
     a = ap.parse_args()
     fe = fe_reference(a.fe)
     cases = read_csv(os.path.join(a.study, "study.csv"))
@@ -93,23 +138,27 @@ def main():
             continue
         r = compare(directory, fe, a.stretch_mm)
         r.update({"case": c["case"], "kind": c["kind"], "particles": c["particles_final"], "wall_s": c["wall_s"],
-                  "particle_steps": c["particle_steps"]})
+                  "particle_steps": c["particle_steps"], "spacing_m": float(c["spacing_m"])})
         out.append(r)
     keys = ["case", "kind", "particles", "wall_s", "particle_steps", "root_x_mm", "Kt_root", "Kt_fe_there",
-            "root_error", "ligament_error", "vm_ligament_error", "sigma_net_error"]
+            "root_error", "ligament_error", "vm_ligament_error", "Kt", "Kt_error", "Kvm", "Kvm_error",
+            "sigma_net_error"]
     path = os.path.join(a.study, "notched-compare.csv")
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in out:
             w.writerow({k: (f"{r[k]:.5g}" if isinstance(r[k], float) else r[k]) for k in keys})
-    print(f"FE: Kt = {fe[3]:.4f}")
+    print(f"FE: Kt = {fe[3]:.4f}, Kvm = {fe[5]:.4f}")
     for r in out:
-        print(f"{r['case']:28s} {r['particles']:>6s} particles {float(r['wall_s']):7.1f} s  root at "
-              f"{r['root_x_mm']:.3f} mm: Kt {r['Kt_root']:.3f} (FE there {r['Kt_fe_there']:.3f}, "
-              f"{100 * r['root_error']:.1f} %), ligament {100 * r['ligament_error']:.2f} %, "
+        print(f"{r['case']:28s} {r['particles']:>6s} particles {float(r['wall_s']):7.1f} s  Kt {r['Kt']:.3f} "
+              f"({100 * r['Kt_error']:.1f} %), Kvm {r['Kvm']:.3f} ({100 * r['Kvm_error']:.1f} %); first particle at "
+              f"{r['root_x_mm']:.3f} mm: {r['Kt_root']:.3f} (FE there {r['Kt_fe_there']:.3f}, "
+              f"{100 * r['root_error']:.1f} %); ligament {100 * r['ligament_error']:.2f} %, "
               f"von Mises {100 * r['vm_ligament_error']:.2f} %, sigma_net {100 * r['sigma_net_error']:.2f} %")
     print("wrote", path)
+    if a.check:
+        sys.exit(check(out))
     try:
         import matplotlib
         matplotlib.use("Agg")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <utility>
 
 namespace adaptsph {
 
@@ -97,12 +98,14 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
   }
 
+  std::size_t initial_particles = 0;
   try {
     for (auto& m : plan.modules) m.module->setup(sim);
     for (auto& m : plan.framework_modules) m->setup(sim);
     prepare_reset();
     if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
     // Flushed, with what setup logged: the log of a run killed later shows that it started.
+    initial_particles = sim.particles.size();
     log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
         << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
     run_part(StepPart::forces);
@@ -127,15 +130,25 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     finish_all();
     throw;
   }
+  // The timing first, so that the log ends with what the modules report (where the output is, a
+  // summary's figures) and the run's size.
+  plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
+  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << "\n\n";
   finish_all();
   RunSummary r;
   r.steps = sim.step;
   r.time = sim.time;
   r.particles = sim.particles.size();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time\n";
-  plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
-  log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << std::endl;
+  log << "Finished: " << r.steps << " steps to t = " << r.time << " s in " << r.wall_seconds << " s wall time; "
+      << r.particles << " particles";
+  if (r.particles != initial_particles) log << " (" << initial_particles << " at the start)";
+  // The adaptivity's counters, when the deck adapts.
+  for (const auto& [monitor, what] : {std::pair{"refinement/children_total", "children made"},
+                                      std::pair{"coarsening/merges_total", "merges"}})
+    if (auto it = sim.monitors.find(monitor); it != sim.monitors.end())
+      log << ", " << std::llround(it->second) << ' ' << what;
+  log << std::endl;
   return r;
 }
 
