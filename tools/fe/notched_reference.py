@@ -10,6 +10,11 @@ Units: mm, N, MPa (so forces per unit thickness are N/mm, stresses MPa).
 
     /usr/bin/python3 tools/fe/notched_reference.py --out decks/notched/fe-reference
     /usr/bin/python3 tools/fe/notched_reference.py --check decks/notched/fe-reference --meshes 0.2,0.1
+    /usr/bin/python3 tools/fe/notched_reference.py --vtu decks/notched/fe-reference/elastic/field.vtu --meshes 0.1
+
+--vtu writes the elastic case of one mesh (the last of --meshes) as a VTK unstructured grid, for
+pictures (tools/plot/notched_figures.py): the quadratic triangles and the nodal von Mises and
+stress components; the field data `delta_mm` is the top displacement it was solved at.
 
 Only the standard library is used. Exit code 77 with --check when gmsh or ccx is missing (CTest's
 SKIP_RETURN_CODE).
@@ -335,6 +340,59 @@ class Case:
             w.writerows(summary)
 
 
+def write_vtu(path, case):
+    """The case's mesh and nodal stresses as an ASCII .vtu (VTK_QUADRATIC_TRIANGLE cells), in mm
+    and MPa; only the nodes of the triangles (Gmsh may keep unconnected geometry points)."""
+    mesh = case.mesh
+    tris = [orient(mesh.nodes, t) for t in mesh.tris]
+    used = sorted({n for t in tris for n in t})
+    index = {n: i for i, n in enumerate(used)}
+    fields = [("von_mises", lambda n: case.vm[n])] + [
+        (name, lambda n, k=k: case.stress[n][k])
+        for k, name in ((0, "sigma_xx"), (1, "sigma_yy"), (2, "sigma_zz"), (3, "sigma_xy"))]
+    out = ['<?xml version="1.0"?>',
+           '<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">',
+           "<UnstructuredGrid>",
+           "<FieldData>",
+           f'<DataArray type="Float64" Name="delta_mm" NumberOfTuples="1" format="ascii">{case.delta:.9g}</DataArray>',
+           f'<DataArray type="Float64" Name="h_root_mm" NumberOfTuples="1" format="ascii">{mesh.h_root:.9g}</DataArray>',
+           "</FieldData>",
+           f'<Piece NumberOfPoints="{len(used)}" NumberOfCells="{len(tris)}">',
+           "<PointData>"]
+    for name, value in fields:
+        out.append(f'<DataArray type="Float32" Name="{name}" format="ascii">')
+        out += [" ".join(f"{value(n):.6g}" for n in used[i:i + 8]) for i in range(0, len(used), 8)]
+        out.append("</DataArray>")
+    out += ["</PointData>", "<Points>", '<DataArray type="Float32" NumberOfComponents="3" format="ascii">']
+    out += [" ".join(f"{mesh.nodes[n][0]:.7g} {mesh.nodes[n][1]:.7g} 0" for n in used[i:i + 4])
+            for i in range(0, len(used), 4)]
+    out += ["</DataArray>", "</Points>", "<Cells>", '<DataArray type="Int32" Name="connectivity" format="ascii">']
+    out += [" ".join(str(index[n]) for n in t) for t in tris]
+    out += ["</DataArray>", '<DataArray type="Int32" Name="offsets" format="ascii">']
+    out += [" ".join(str(6 * (i + j + 1)) for j in range(min(16, len(tris) - i))) for i in range(0, len(tris), 16)]
+    out += ["</DataArray>", '<DataArray type="UInt8" Name="types" format="ascii">']
+    out += [" ".join(["22"] * min(32, len(tris) - i)) for i in range(0, len(tris), 32)]   # quadratic triangle
+    out += ["</DataArray>", "</Cells>", "</Piece>", "</UnstructuredGrid>", "</VTKFile>"]
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def vtu(args):
+    """Meshes and solves the elastic case of the last of --meshes only; writes it to args.vtu."""
+    h = args.meshes[-1]
+    work = args.keep or tempfile.mkdtemp(prefix="notched-fe-")
+    try:
+        case = Mesh(os.path.join(work, f"h{h:g}"), h, h * args.far_ratio, args.dist_min,
+                    args.dist_max).solve("elastic", args.delta_elastic, element=args.element)
+    finally:
+        if not args.keep:
+            shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(os.path.dirname(os.path.abspath(args.vtu)), exist_ok=True)
+    write_vtu(args.vtu, case)
+    print(f"{args.vtu}: h_root={h:g} mm, {len(case.mesh.tris)} elements, delta={case.delta:g} mm, "
+          f"von Mises max {case.vm_max:.3f} MPa, Kt={case.syy_root / case.sigma_net:.4f}")
+
+
 def richardson(f1, f2, f3, ratio):
     """Observed order and extrapolated value from three meshes refined by `ratio`; None when
     the differences do not shrink monotonically (no asymptotic range)."""
@@ -522,6 +580,9 @@ def main():
     ap.add_argument("--gmsh", default="gmsh", help="the gmsh program")
     ap.add_argument("--ccx", default="ccx", help="the CalculiX ccx program")
     ap.add_argument("--keep", metavar="DIR", help="keep the Gmsh/ccx files in DIR")
+    ap.add_argument("--vtu", metavar="PATH",
+                    help="write the elastic case of the last of --meshes as a .vtu (mesh, nodal stresses); "
+                         "with --out the CSV files are written too")
     args = ap.parse_args()
     args.meshes = [float(h) for h in args.meshes.split(",")]
     args.element = "CPS6" if args.plane_stress else "CPE6"
@@ -529,8 +590,12 @@ def main():
     set_length(args.length)
     if args.check:
         sys.exit(check(args))
+    if args.vtu:
+        vtu(args)
+        if not args.out:
+            return
     if not args.out:
-        ap.error("--out or --check is needed")
+        ap.error("--out, --check or --vtu is needed")
     os.makedirs(args.out, exist_ok=True)
     work = args.keep or tempfile.mkdtemp(prefix="notched-fe-")
     try:
