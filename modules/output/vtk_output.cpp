@@ -164,10 +164,12 @@ class VtkOutput : public Module {
 
 }  // namespace
 void register_history(Registrar& r);
+void register_picture(Registrar& r);
 namespace {
 
 void register_output(Registrar& r) {
   register_history(r);
+  register_picture(r);
   Schema s("output", "vtk",
            "Particles as VTK XML PolyData (.vtp, base64 binary, zlib) per output time, with a .pvd collection for ParaView.");
   s.real("interval", dim::time, "simulated time between files; 0 writes every step").optional("0").at_least(0);
