@@ -35,5 +35,6 @@ add_subdirectory(contact)      # triangle meshes, rigid bodies, penalty contact
 add_subdirectory(tensile)      # the ordinary tensile test, with and without refinement (label: physics)
 add_subdirectory(taylor_bar)   # Taylor bar impact, 3D: Johnson-Cook, heating, penalty wall (label: physics)
 add_subdirectory(notched)    # FE reference of the notched specimen: Gmsh + CalculiX (label: physics)
+add_subdirectory(output)     # output/picture: PNG files, colours, refined rims, input errors
 add_subdirectory(study)      # adaptsph study: its file, measures, extrapolation; studies run as a user does (label: physics)
 add_subdirectory(fuzz)       # libFuzzer target for the deck parser
