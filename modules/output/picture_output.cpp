@@ -494,7 +494,8 @@ void register_picture(Registrar& r) {
   Schema s("output", "picture",
            "PNG pictures of a 2D run, drawn without a display: each particle a square of its own area (m / rho), "
            "coloured by one field (viridis), refined particles outlined, with a colour bar, the field and the time. "
-           "Writes <file_prefix>-NNNN.png per output time and <file_prefix>.png, a copy of the latest.");
+           "Writes PREFIX-NNNN.png per output time and PREFIX.png, a copy of the latest (PREFIX: file_prefix, by "
+           "default the block name).");
   s.string("field",
            "what the colours show: a scalar particle field (von_mises, pressure, plastic_strain, density, mass, h, "
            "...), a component (velocity_y, stress_xy), a vector field by its magnitude (velocity), or level, group, "
