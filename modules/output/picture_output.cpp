@@ -167,16 +167,20 @@ struct ColourScale {
 void rasterise(const std::vector<Dot>& dots, const Frame& f, const ColourScale& colour, bool outline_refined,
                Image& img) {
   const int right = f.left + f.width, bottom = f.top + f.height;
+  // Clamped to just outside the frame before the conversion to int, which a far-off (or
+  // non-finite) particle would overflow.
+  auto pixel = [](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, lo - 1.0, hi + 1.0)); };
   for (const Dot& d : dots) {
     const double cx = f.left + (d.x - f.x0) * f.scale, cy = f.top + (f.y1 - d.y) * f.scale;
     // A little more than half the side: squares of a lattice that has moved off the pixel grid
     // would otherwise leave single-pixel gaps between them.
     const double half = 0.5 * d.side * f.scale + 0.3;
+    if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(half)) continue;
     // The pixels whose centres lie inside the square; the one under its centre when none do.
-    int x0 = static_cast<int>(std::ceil(cx - half - 0.5)), x1 = static_cast<int>(std::floor(cx + half - 0.5)) + 1;
-    int y0 = static_cast<int>(std::ceil(cy - half - 0.5)), y1 = static_cast<int>(std::floor(cy + half - 0.5)) + 1;
-    if (x1 <= x0) x0 = static_cast<int>(std::floor(cx)), x1 = x0 + 1;
-    if (y1 <= y0) y0 = static_cast<int>(std::floor(cy)), y1 = y0 + 1;
+    int x0 = pixel(std::ceil(cx - half - 0.5), f.left, right), x1 = pixel(std::floor(cx + half - 0.5) + 1, f.left, right);
+    int y0 = pixel(std::ceil(cy - half - 0.5), f.top, bottom), y1 = pixel(std::floor(cy + half - 0.5) + 1, f.top, bottom);
+    if (x1 <= x0) x0 = pixel(std::floor(cx), f.left, right), x1 = x0 + 1;
+    if (y1 <= y0) y0 = pixel(std::floor(cy), f.top, bottom), y1 = y0 + 1;
     x0 = std::max(x0, f.left), y0 = std::max(y0, f.top), x1 = std::min(x1, right), y1 = std::min(y1, bottom);
     if (x1 <= x0 || y1 <= y0) continue;
     img.fill(x0, y0, x1, y1, colour(d.value));
@@ -378,6 +382,8 @@ class PictureOutput : public Module {
       const double side = rho && rho[i] > 0 && m[i] > 0 ? std::sqrt(m[i] / rho[i]) : h[i];
       dots[i] = {x[2 * i], x[2 * i + 1], side, value(p, i, f), p.level[i] > 0};
       if (std::isfinite(dots[i].value)) lo = std::min(lo, dots[i].value), hi = std::max(hi, dots[i].value);
+      // A run that stopped on a non-finite state is still drawn, from its finite particles.
+      if (!std::isfinite(x[2 * i]) || !std::isfinite(x[2 * i + 1]) || !std::isfinite(side)) continue;
       bx0 = std::min(bx0, x[2 * i] - side / 2), bx1 = std::max(bx1, x[2 * i] + side / 2);
       by0 = std::min(by0, x[2 * i + 1] - side / 2), by1 = std::max(by1, x[2 * i + 1] + side / 2);
     }
@@ -387,14 +393,16 @@ class PictureOutput : public Module {
       const double v = std::isfinite(lo) ? lo : 0.0, pad = v != 0 ? 0.5 * std::abs(v) : 1.0;
       colour = {v - pad, v + pad};
     }
-    if (!(bx0 < bx1 && by0 < by1)) bx0 = by0 = 0, bx1 = by1 = 1;  // no particle: an empty frame
+    if (!(bx0 < bx1 && by0 < by1) || !std::isfinite(bx1 - bx0) || !std::isfinite(by1 - by0))
+      bx0 = by0 = 0, bx1 = by1 = 1;  // nothing finite to frame: an empty picture
 
     // Layout, top to bottom: title line, the particles, the colour bar and its numbers.
     const int s = std::max(1, width_ / 400);  // screen pixels per font pixel
     const int pad = 8 * s;
     const int plot_w = width_ - 2 * pad;
     const double world_w = bx1 - bx0, world_h = by1 - by0;
-    const int plot_h = std::clamp(static_cast<int>(std::lround(plot_w * world_h / world_w)), 1, 3 * width_);
+    // A tall, thin body is drawn narrower rather than into an image of unbounded height.
+    const int plot_h = static_cast<int>(std::clamp(std::round(plot_w * world_h / world_w), 1.0, 2.0 * width_));
     Frame frame{bx0, by1, std::min(plot_w / world_w, plot_h / world_h), pad, pad + kTextHeight * s + 6 * s, plot_w,
                 plot_h};
     frame.left += static_cast<int>((plot_w - world_w * frame.scale) / 2);  // a body clamped in height: centred
@@ -509,9 +517,11 @@ void register_picture(Registrar& r) {
   s.real("interval", dim::time, "simulated time between pictures; 0 draws every step (the last state is always drawn)")
       .optional("0")
       .at_least(0);
-  s.integer("width", "picture width in pixels; the height follows the particles' bounding box").optional("1200")
+  s.integer("width", "picture width in pixels; the height follows the particles' bounding box (at most twice the "
+                     "width, a taller body is drawn narrower)")
+      .optional("1200")
       .at_least(200)
-      .at_most(8000);
+      .at_most(4000);
   s.boolean("outline_refined", "draw particles made by refinement (level > 0) with a dark rim, so the refined region "
                                "shows")
       .optional("true");
