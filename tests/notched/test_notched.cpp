@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -153,6 +154,33 @@ TEST(Notched, YieldStartsAtTheRootsAtTheFiniteElementOnset) {
   EXPECT_LT(std::abs(adaptive.x_max - (kW - kRoot)), 1.5 * kDx) << adaptive.x_max;
   EXPECT_LT(std::abs(adaptive.y_min - kL / 2), 1.5 * kDx) << adaptive.y_min;
   EXPECT_LT(std::abs(adaptive.y_max - kL / 2), 1.5 * kDx) << adaptive.y_max;
+}
+
+// The quick start (decks/quickstart.deck, the paper's adaptive model of this specimen) as a
+// newcomer runs it: it refines, ends with the summary against FE and the run's size, and writes
+// its picture. The peak von Mises stress is that of notched_vs_fe's adaptive case at the same grip
+// displacement, which that test checks (Kvm within 5 %); here the value printed must be within
+// 10 % of the printed FE reference (measured -6.2 %: Kvm -1.2 % and sigma_net -5.1 %).
+TEST(Notched, TheQuickStartRefinesReportsAgainstFiniteElementsAndDrawsItsPicture) {
+  DeckRun r = run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/quickstart.deck", "quickstart");
+  ASSERT_EQ(r.status, 0) << r.log;
+  const std::string line = "peak von Mises stress at the notch roots: ";
+  const std::size_t at = r.log.find(line);
+  ASSERT_NE(at, std::string::npos) << r.log;
+  const double peak = std::stod(r.log.substr(at + line.size()));
+  const std::size_t ref = r.log.find("reference ", at);
+  ASSERT_NE(ref, std::string::npos) << r.log;
+  const double fe = std::stod(r.log.substr(ref + 10));
+  std::printf("[ measured ] quick start: peak von Mises %.4g MPa, FE %.4g MPa (%+.1f %%)\n", peak, fe, 100 * (peak / fe - 1));
+  EXPECT_NEAR(fe, 391.1, 0.05);  // 39.11 MPa per um of grip displacement, 10 um
+  EXPECT_LT(std::abs(peak / fe - 1), 0.10);
+  // The last line: the run's size, with the children refinement made.
+  const std::size_t finished = r.log.rfind("Finished: ");
+  ASSERT_NE(finished, std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("(2769 at the start)", finished), std::string::npos) << r.log.substr(finished);
+  EXPECT_NE(r.log.find("children made", finished), std::string::npos) << r.log.substr(finished);
+  EXPECT_GT(std::filesystem::file_size(r.out / "picture.png"), 1000u);
+  EXPECT_TRUE(std::filesystem::exists(r.out / "particles.pvd"));
 }
 
 }  // namespace
