@@ -36,6 +36,8 @@ endif()
 find_package(OpenMP REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+enable_language(C)                          # FindHDF5 probes the C library with a C program
+find_package(HDF5 REQUIRED COMPONENTS C)   # checkpoint files (framework/src/run/checkpoint.cpp)
 find_path(MUPARSER_INCLUDE_DIR muParser.h REQUIRED)
 find_library(MUPARSER_LIBRARY muparser REQUIRED)
 

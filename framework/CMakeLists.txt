@@ -43,8 +43,8 @@ target_include_directories(framework_input PRIVATE ${MUPARSER_INCLUDE_DIR})
 # the Simulation, and the Module interface itself.
 adaptsph_framework_layer(model USES input
   HEADERS particles.hpp groups.hpp neighbours.hpp kernel.hpp bodies.hpp simulation.hpp module.hpp parallel.hpp
-          dimension.hpp field_handle.hpp
-  SOURCES body_registry.cpp groups.cpp kernel.cpp module.cpp neighbours.cpp particles.cpp simulation.cpp)
+          dimension.hpp field_handle.hpp state.hpp
+  SOURCES body_registry.cpp groups.cpp kernel.cpp module.cpp neighbours.cpp particles.cpp simulation.cpp state.cpp)
 
 # Hosting modules: the registry of factories, the library loader, the stage scheduler.
 adaptsph_framework_layer(plugin USES input model
@@ -63,8 +63,10 @@ adaptsph_framework_layer(adaptivity USES input model
 
 # From a deck to a wired plan and its run loop; the views of the registry (list, describe, docs).
 adaptsph_framework_layer(run USES input model plugin sph adaptivity
-  HEADERS setup.hpp module_reference.hpp
-  SOURCES deck_layout.cpp plan.cpp run_loop.cpp module_reference.cpp)
+  HEADERS setup.hpp module_reference.hpp checkpoint.hpp fingerprint.hpp
+  SOURCES deck_layout.cpp plan.cpp run_loop.cpp module_reference.cpp checkpoint.cpp fingerprint.cpp)
+# HDF5 (the checkpoint files) is used by checkpoint.cpp alone; its headers stay out of the public ones.
+target_include_directories(framework_run PRIVATE ${HDF5_C_INCLUDE_DIRS})
 
 file(APPEND ${ADAPTSPH_LAYER_TABLE} "set(LAYERS \"${ADAPTSPH_LAYERS}\")\n")
 
@@ -84,7 +86,7 @@ target_include_directories(framework PUBLIC
 target_compile_features(framework PUBLIC cxx_std_20)
 target_link_libraries(framework
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE ${MUPARSER_LIBRARY} ${CMAKE_DL_LIBS})
+  PRIVATE ${MUPARSER_LIBRARY} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
 
 set_target_properties(framework PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS framework EXPORT AdaptSPHTargets

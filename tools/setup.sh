@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ccache pkg-config git
   libboost-dev libboost-program-options-dev   # Boost.DLL (header-only) and program_options
   libmuparser-dev libeigen3-dev libvtk9-dev
+  libhdf5-dev                                 # checkpoints (framework/src/run/checkpoint.cpp)
   libgtest-dev libgmock-dev
   clang libclang-rt-14-dev                    # libFuzzer for the deck-parser fuzz test
   paraview                                    # pvbatch, for the ParaView test (tests/paraview)

@@ -4,6 +4,7 @@
 #include "contact.hpp"
 
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -48,6 +49,33 @@ class BodyVtk : public Module {
     if (!series_.empty())
       sim.log() << "Body meshes: open " << (dir_ / (prefix_ + "_" + series_.front().body->name + ".pvd")).string()
                 << (series_.size() > 1 ? " (and one .pvd per other body)" : "") << " in ParaView\n";
+  }
+
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("next_output_time", next_);
+    w.write("last_time", last_time_);
+    for (const auto& s : series_) {
+      std::vector<double> times;
+      std::vector<std::string> names;
+      for (const auto& [t, name] : s.frames) {
+        times.push_back(t);
+        names.push_back(name);
+      }
+      w.write(s.body->name + "/frame_times", std::span<const double>(times));
+      w.write(s.body->name + "/frame_files", names);
+    }
+  }
+  void restore_state(const StateReader& r, Simulation& sim) override {
+    next_ = r.real("next_output_time");
+    last_time_ = r.real("last_time");
+    if (!resolved_) resolve(sim);
+    for (auto& s : series_) {
+      if (!r.has(s.body->name + "/frame_times")) continue;  // not written yet when the checkpoint was
+      const auto times = r.reals(s.body->name + "/frame_times");
+      const auto names = r.texts(s.body->name + "/frame_files");
+      s.frames.clear();
+      for (std::size_t i = 0; i < times.size() && i < names.size(); ++i) s.frames.emplace_back(times[i], names[i]);
+    }
   }
 
  private:

@@ -15,6 +15,7 @@
 #include "mesh.hpp"
 
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <Eigen/Dense>
 
@@ -157,6 +158,28 @@ class MeshBody : public Module {
     if (motion_ == Motion::rigid) update_rates();
     start_ = centre_;
     publish(sim);
+  }
+
+  // The body's own motion state is the framework's (Body, saved with the bodies); these are the
+  // rigid body's integrals beside it.
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("orientation", std::span<const double>(q_));
+    w.write("momentum", std::span<const double>(momentum_));
+    w.write("angular_momentum", std::span<const double>(angular_momentum_));
+    w.write("impulse", std::span<const double>(impulse_));
+    w.write("previous_force", std::span<const double>(previous_force_));
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    auto copy = [&](const char* name, auto& into) {
+      const auto v = r.reals(name);
+      if (v.size() != into.size()) throw RunError(block_ + ": checkpoint's '" + name + "' has the wrong size");
+      std::copy(v.begin(), v.end(), into.begin());
+    };
+    copy("orientation", q_);
+    copy("momentum", momentum_);
+    copy("angular_momentum", angular_momentum_);
+    copy("impulse", impulse_);
+    copy("previous_force", previous_force_);
   }
 
   void run(Stage stage, Simulation& sim) override {

@@ -15,6 +15,7 @@
 #include <adaptsph/groups.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -62,6 +63,9 @@ class PenaltyMesh : public Module {
     groups_.resolve(sim.particles, groups_where_);
     publish(sim, 0, R_, 1.0, 0.0);
   }
+
+  void save_state(StateWriter& w, const Simulation&) const override { w.write("dissipated_energy", dissipated_); }
+  void restore_state(const StateReader& r, Simulation&) override { dissipated_ = r.real("dissipated_energy"); }
 
   void run(Stage, Simulation& sim) override {
     if (meshes_.empty()) resolve(sim);

@@ -5,6 +5,7 @@
 
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -40,7 +41,35 @@ class History : public Module {
     for (auto& r : reductions_) output::resolve_reduction(r, sim.particles, kReductions, reductions_where_);
     resolved_ = true;
     path_ = sim.output_directory() / file_;
-    out_.open(path_);
+    // Opened for appending here only to find out now whether it can be written; the first row
+    // starts the file afresh, or a restart continues it (restore_state).
+    std::ofstream probe(path_, std::ios::app);
+    if (!probe) throw RunError("output/history: cannot write " + path_.string());
+  }
+
+  // The rows written so far stay; the rows a run wrote after the checkpoint go.
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("header_written", static_cast<std::int64_t>(header_written_));
+    w.write("columns", monitors_);
+    w.write("next_row_time", next_);
+    w.write("last_step", static_cast<std::int64_t>(last_step_));
+    std::error_code ec;
+    const auto bytes = header_written_ ? std::filesystem::file_size(path_, ec) : 0;
+    w.write("bytes", static_cast<std::int64_t>(ec ? 0 : bytes));
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    header_written_ = r.integer("header_written") != 0;
+    monitors_ = r.texts("columns");
+    next_ = r.real("next_row_time");
+    last_step_ = r.integer("last_step");
+    const auto bytes = static_cast<std::uintmax_t>(r.integer("bytes"));
+    std::error_code ec;
+    if (!header_written_) return;
+    if (std::filesystem::file_size(path_, ec) < bytes || ec)
+      throw RunError("output/history: " + path_.string() + " is shorter than when the checkpoint was written (" +
+                     std::to_string(bytes) + " bytes); it cannot be continued");
+    std::filesystem::resize_file(path_, bytes);
+    out_.open(path_, std::ios::app);
     if (!out_) throw RunError("output/history: cannot write " + path_.string());
   }
 
@@ -90,6 +119,10 @@ class History : public Module {
         ang[1] += m[i] * (xi[2] * vi[0] - xi[0] * vi[2]);
         ang[2] += m[i] * (xi[0] * vi[1] - xi[1] * vi[0]);
       }
+    }
+    if (!out_.is_open()) {
+      out_.open(path_, std::ios::trunc);
+      if (!out_) throw RunError("output/history: cannot write " + path_.string());
     }
     if (!header_written_) {
       // Columns are fixed by the first row; monitors published later are not added.

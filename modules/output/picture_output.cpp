@@ -2,8 +2,11 @@
 // Python): each particle a square of its own area m / rho coloured by one field through viridis,
 // refined particles outlined, a colour bar with its numbers, the field and the time written in a
 // built-in 5x7 bitmap font. Files: <prefix>-NNNN.png per output time and <prefix>.png, the latest.
+#include "output_schedule.hpp"
+
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -244,7 +247,7 @@ ShownUnit time_unit(double end_time) {
 class PictureOutput : public Module {
  public:
   explicit PictureOutput(const ModuleArgs& a)
-      : interval_(a.params.real("interval")),
+      : schedule_(a.params.real("interval")),
         field_(a.params.string("field")),
         range_text_(a.params.has("range") ? a.params.string("range") : ""),
         width_(static_cast<int>(a.params.integer("width"))),
@@ -271,15 +274,25 @@ class PictureOutput : public Module {
     shown_ = fixed_range_ ? shown_ : default_unit(dimension_);
     time_unit_ = time_unit(sim.settings().end_time);
     dir_ = sim.output_directory();
-    next_ = 0.0;
+    schedule_.restart();
   }
 
-  // When to write: exactly as output/vtk does.
+  // When to write: on output/vtk's schedule, so the pictures and the .vtp files share their times.
   void run(Stage, Simulation& sim) override {
-    if (sim.time + 1e-12 * std::max(1.0, interval_) < next_ && sim.time < sim.settings().end_time * (1 - 1e-12)) return;
+    if (!schedule_.due(sim)) return;
     write(sim);
-    if (interval_ > 0)
-      while (next_ <= sim.time * (1 + 1e-12)) next_ += interval_;
+    schedule_.wrote(sim.time);
+  }
+
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("pictures", static_cast<std::int64_t>(written_));
+    w.write("last_time", last_time_);
+    schedule_.save(w);
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    written_ = static_cast<int>(r.integer("pictures"));
+    last_time_ = r.real("last_time");
+    schedule_.restore(r);
   }
 
   void finish(Simulation& sim) override {
@@ -473,7 +486,7 @@ class PictureOutput : public Module {
     if (writer->GetErrorCode() != 0 || !fs::exists(file)) throw RunError("output/picture: cannot write " + file.string());
   }
 
-  double interval_;
+  output::OutputSchedule schedule_;
   std::string field_, range_text_;
   int width_;
   bool outline_refined_;
@@ -490,7 +503,7 @@ class PictureOutput : public Module {
   ShownUnit shown_, time_unit_;
 
   fs::path dir_;
-  double next_ = 0.0, last_time_ = 0.0;
+  double last_time_ = 0.0;
   int written_ = 0;
 };
 

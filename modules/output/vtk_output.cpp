@@ -1,7 +1,10 @@
 // output/vtk: one VTK XML PolyData file (.vtp, base64 binary, zlib-compressed) per output time and a
 // ParaView collection (.pvd) rewritten after every write, so a run that stops early stays viewable.
+#include "output_schedule.hpp"
+
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -29,7 +32,7 @@ const char* kDefaultFields = "velocity density pressure von_mises plastic_strain
 class VtkOutput : public Module {
  public:
   explicit VtkOutput(const ModuleArgs& a)
-      : interval_(a.params.real("interval")),
+      : schedule_(a.params.real("interval")),
         fields_(a.params.names("fields")),
         explicit_fields_(a.params.where("fields").known()),
         errors_(a.params),
@@ -52,14 +55,13 @@ class VtkOutput : public Module {
     }
     fields_ = present;
     dir_ = sim.output_directory();
-    next_ = 0.0;
+    schedule_.restart();
   }
 
   void run(Stage, Simulation& sim) override {
-    if (sim.time + 1e-12 * std::max(1.0, interval_) < next_ && sim.time < sim.settings().end_time * (1 - 1e-12)) return;
+    if (!schedule_.due(sim)) return;
     write(sim);
-    if (interval_ > 0)
-      while (next_ <= sim.time * (1 + 1e-12)) next_ += interval_;
+    schedule_.wrote(sim.time);
   }
 
   void finish(Simulation& sim) override {
@@ -67,6 +69,27 @@ class VtkOutput : public Module {
     if (!frames_.empty())
       sim.log() << "VTK output: " << frames_.size() << " files; open " << (dir_ / (prefix_ + ".pvd")).string()
                 << " in ParaView\n";
+  }
+
+  // The files written so far, so that the .pvd of a restarted run lists them and goes on.
+  void save_state(StateWriter& w, const Simulation&) const override {
+    std::vector<double> times;
+    std::vector<std::string> names;
+    for (const auto& [t, name] : frames_) {
+      times.push_back(t);
+      names.push_back(name);
+    }
+    w.write("frame_times", std::span<const double>(times));
+    w.write("frame_files", names);
+    schedule_.save(w);
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    const auto times = r.reals("frame_times");
+    const auto names = r.texts("frame_files");
+    frames_.clear();
+    for (std::size_t i = 0; i < times.size() && i < names.size(); ++i) frames_.emplace_back(times[i], names[i]);
+    schedule_.restore(r);
+    write_collection();  // without the files a run wrote after the checkpoint
   }
 
  private:
@@ -152,13 +175,12 @@ class VtkOutput : public Module {
     fs::rename(tmp, pvd);  // atomic, so ParaView never reads half a file
   }
 
-  double interval_;
+  output::OutputSchedule schedule_;
   std::vector<std::string> fields_;
   bool explicit_fields_;
   BlockErrors errors_;
   std::string prefix_;
   fs::path dir_;
-  double next_ = 0.0;
   std::vector<std::pair<double, std::string>> frames_;
 };
 
@@ -166,12 +188,14 @@ class VtkOutput : public Module {
 void register_history(Registrar& r);
 void register_summary(Registrar& r);
 void register_picture(Registrar& r);
+void register_checkpoint(Registrar& r);
 namespace {
 
 void register_output(Registrar& r) {
   register_history(r);
   register_summary(r);
   register_picture(r);
+  register_checkpoint(r);
   Schema s("output", "vtk",
            "Particles as VTK XML PolyData (.vtp, base64 binary, zlib) per output time, with a .pvd collection for ParaView.");
   s.real("interval", dim::time, "simulated time between files; 0 writes every step").optional("0").at_least(0);

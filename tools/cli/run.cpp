@@ -2,16 +2,21 @@
 #include "cli.hpp"
 #include "progress.hpp"
 
+#include <adaptsph/checkpoint.hpp>
 #include <adaptsph/simulation.hpp>
 
 #include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace adaptsph::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -66,12 +71,67 @@ struct RunTally {
 void options(po::options_description& opts) {
   opts.add_options()("summary", po::value<std::string>()->value_name("FILE"),
                      "write the run's steps, particle counts and particle-steps to FILE at its end, also "
-                     "when it stops");
+                     "when it stops")(
+      "restart", po::value<std::string>()->value_name("CHECKPOINT"),
+      "continue from a checkpoint (an hdf5_checkpoint output's .h5 file, or the directory holding them: the newest)")(
+      "force", "restart even when the deck's settings or the build changed since the checkpoint");
 }
+
+// A directory stands for its newest checkpoint (the largest step in the names <prefix>-<step>.h5).
+fs::path checkpoint_file(const fs::path& given) {
+  std::error_code ec;
+  if (!fs::is_directory(given, ec)) return given;
+  fs::path newest;
+  for (const auto& e : fs::directory_iterator(given, ec)) {
+    const fs::path p = e.path();
+    if (p.extension() != ".h5" || p.filename().string().front() == '.') continue;
+    if (newest.empty() || p.filename().string().substr(p.filename().string().rfind('-') + 1) >
+                              newest.filename().string().substr(newest.filename().string().rfind('-') + 1))
+      newest = p;
+  }
+  if (newest.empty()) throw InputError(SourceLocation{}, "--restart " + given.string() + ": no checkpoint (.h5) in that directory");
+  return newest;
+}
+
+// The deck file as it was, and the overrides given, for the checkpoints' record of the run.
+std::string deck_text(const Invocation& call) {
+  std::ifstream in(call.args[0]);
+  std::ostringstream text;
+  text << in.rdbuf() << "\n# command-line overrides:";
+  for (std::size_t i = 1; i < call.args.size(); ++i) text << " '" << call.args[i] << "'";
+  text << '\n';
+  return text.str();
+}
+
+// SIGINT and SIGTERM stop the run after its current step, outputs and a last checkpoint written.
+extern "C" void on_stop_signal(int signal) { request_stop(signal); }
 
 int run_deck(const Invocation& call) {
   auto plan = plan_from(call);
   const auto summary = call.get<std::string>("summary");
+  RunOptions run_options;
+  run_options.deck_text = deck_text(call);
+  std::unique_ptr<Checkpoint> checkpoint;
+  if (const auto restart = call.get<std::string>("restart")) {
+    const fs::path file = checkpoint_file(*restart);
+    try {
+      checkpoint = std::make_unique<Checkpoint>(file);
+    } catch (const RunError& e) {
+      throw InputError(SourceLocation{}, std::string("--restart: ") + e.what());
+    }
+    const auto problems = check_restart(*plan, *checkpoint, call.has("force"));
+    if (!problems.empty()) {
+      Diagnostics d;
+      for (const auto& p : problems)
+        d.error(SourceLocation{}, "--restart " + file.string() + ": " + p)
+            .notes.push_back("the state would not mean what this deck says; put the setting back, or restart with "
+                             "--force to continue anyway");
+      throw InputError(d);
+    }
+    run_options.restart = checkpoint.get();
+  }
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   Progress progress(std::cout, progress_options());
   RunTally tally;
   // Stage output runs once before the first step and once after each.
@@ -80,8 +140,9 @@ int run_deck(const Invocation& call) {
     progress.update(progress_sample(sim));
     tally.sample(sim);
   };
+  RunSummary result;
   try {
-    run(*plan, progress.log(), observe);
+    result = run(*plan, progress.log(), observe, run_options);
   } catch (const RunError& e) {
     progress.finish();
     if (summary) tally.write(*summary, "stopped", e.what());
@@ -91,6 +152,10 @@ int run_deck(const Invocation& call) {
     throw;
   }
   progress.finish();
+  if (result.stopped_by_signal) {
+    if (summary) tally.write(*summary, "stopped", "stopped by signal " + std::to_string(result.stopped_by_signal));
+    return 128 + result.stopped_by_signal;  // as a shell reports a process the signal ended
+  }
   if (summary) tally.write(*summary, "finished", "");
   return ok;
 }

@@ -2,6 +2,8 @@
 
 #include "progress.hpp"
 
+#include <adaptsph/fingerprint.hpp>
+
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -23,34 +25,6 @@ namespace adaptsph::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-// FNV-1a, 64 bit: a fingerprint, not a defence against anyone.
-struct Fingerprint {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const char* data, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= static_cast<unsigned char>(data[i]);
-      h *= 1099511628211ull;
-    }
-  }
-  void add(const std::string& s) {
-    add(s.data(), s.size());
-    add("\0", 1);
-  }
-  void add_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::vector<char> buf(1 << 16);
-    while (in) {
-      in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-      add(buf.data(), static_cast<std::size_t>(in.gcount()));
-    }
-  }
-  std::string hex() const {
-    char out[17];
-    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-    return out;
-  }
-};
 
 std::map<std::string, std::string> read_key_values(const fs::path& path) {
   std::map<std::string, std::string> kv;
@@ -174,27 +148,6 @@ std::string case_key(const Study& study, const Case& c, const std::string& build
   return f.hex();
 }
 
-std::string build_fingerprint() {
-  Fingerprint f;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) f.add_file(exe);
-  std::ifstream maps("/proc/self/maps");
-  std::vector<std::string> libraries;
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto slash = line.find('/');
-    if (slash == std::string::npos) continue;
-    const std::string path = line.substr(slash);
-    if (path.rfind("/usr/", 0) == 0 || path.rfind("/lib", 0) == 0) continue;  // the system's
-    if (path.find(".so") == std::string::npos) continue;
-    libraries.push_back(path);
-  }
-  std::sort(libraries.begin(), libraries.end());
-  libraries.erase(std::unique(libraries.begin(), libraries.end()), libraries.end());
-  for (const auto& lib : libraries) f.add_file(lib);
-  return f.hex();
-}
 
 namespace {
 

@@ -41,11 +41,8 @@ std::filesystem::path case_directory(const Study& study, const Case& c);
 std::filesystem::path case_output(const Study& study, const Case& c);
 
 /// The fingerprint of everything that decides a case's result: the base deck's files, the
-/// case's overrides, its thread count, and `build` (build_fingerprint()).
+/// case's overrides, its thread count, and `build` (adaptsph::build_fingerprint()).
 std::string case_key(const Study& study, const Case& c, const std::string& build);
-/// The executable and the libraries loaded from outside the system's directories (the framework,
-/// the modules a plan loaded): a rebuild that changes any of them changes this.
-std::string build_fingerprint();
 
 struct RunOptions {
   int jobs = 1;

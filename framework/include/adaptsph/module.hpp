@@ -15,6 +15,8 @@
 namespace adaptsph {
 
 class Simulation;
+class StateWriter;
+class StateReader;
 
 /// The stages of one time step, in the order they run (docs/architecture.md, "The time step").
 enum class Stage {
@@ -200,10 +202,18 @@ class ADAPTSPH_API Module {
   virtual void setup(Simulation&) {}
   /// Called at each stage the module declared, every step.
   virtual void run(Stage, Simulation&) {}
+  /// Called once when the run has reached its end or was asked to stop (request_stop), before
+  /// finish(), with the state as the last step left it: where a last checkpoint is asked for.
+  virtual void run_ends(Simulation&) {}
   /// Called once after the last step (also when a run stops early).
   virtual void finish(Simulation&) {}
   /// The largest time step this module allows now; infinity when it sets no limit.
   virtual double stable_time_step(const Simulation&) const { return std::numeric_limits<double>::infinity(); }
+  /// What the module keeps between steps besides particle fields, for a checkpoint (adaptsph/state.hpp).
+  virtual void save_state(StateWriter&, const Simulation&) const {}
+  /// On restart, after setup and after the particles, time and monitors are the checkpoint's:
+  /// takes back what save_state wrote, so the run continues as if it had not stopped.
+  virtual void restore_state(const StateReader&, Simulation&) {}
 };
 
 }  // namespace adaptsph

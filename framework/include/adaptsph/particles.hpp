@@ -56,6 +56,12 @@ class ADAPTSPH_API Particles {
   void reserve(std::size_t n);
   /// Removes the particles whose flag is set, keeping the others in order.
   void remove(const std::vector<char>& flags);
+  /// The id the next appended particle gets (ids are never reused). A checkpoint keeps it; under
+  /// domain decomposition each rank will draw from its own range.
+  std::int64_t next_id() const { return next_id_; }
+  /// For a restart: the particle set becomes `n` particles whose identity vectors and fields the
+  /// caller then fills, ids continue from `next`, and the group indices mean `groups`.
+  void restore(std::size_t n, std::int64_t next, std::vector<std::string> groups);
   /// Changes whenever particles are appended or removed (unique across Particles objects, copies
   /// and moves included), so a cached look-up by index knows it must find its particles by id
   /// again, even when as many were added as removed.

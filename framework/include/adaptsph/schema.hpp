@@ -100,6 +100,10 @@ class ADAPTSPH_API Params {
   const VectorExpression& vector_function(const std::string& name) const;
   /// Where the value was written (the deck, an override, or the schema's default).
   const SourceLocation& where(const std::string& name) const;
+  /// The names that have a value, in order.
+  std::vector<std::string> value_names() const;
+  /// A value as text, in SI: numbers with 17 digits, expressions as written (with ${...} expanded).
+  std::string text(const std::string& name) const;
 
   void set(const std::string& name, Value v, SourceLocation where);
 

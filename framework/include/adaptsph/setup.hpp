@@ -60,6 +60,8 @@ class ADAPTSPH_API Plan {
   const KernelModule* kernel = nullptr;  ///< the [Kernel] module, if any
   double neighbour_skin = 0.1;
   Scheduler scheduler;
+  /// The parameters of the framework's own blocks ([SPH], [Refinement], [Coarsening], materials).
+  const std::deque<Params>& framework_block_params() const { return block_params_; }
 
  private:
   friend class PlanBuilder;
@@ -67,6 +69,7 @@ class ADAPTSPH_API Plan {
 };
 
 struct RunSummary {
+  int stopped_by_signal = 0;  ///< the signal that ended the run early (request_stop), 0 if none
   long long steps = 0;
   double time = 0.0;
   std::size_t particles = 0;
@@ -88,6 +91,30 @@ using StageObserver = std::function<void(Stage, const Simulation&)>;
 
 /// Runs a plan to its end time. Throws RunError when the state becomes non-finite or the step
 /// cannot be chosen; every module's finish() runs first, so what was written stays readable.
-ADAPTSPH_API RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer = {});
+class Checkpoint;
+
+/// What a run starts from besides the plan.
+struct RunOptions {
+  /// Continue from this checkpoint (its settings already checked, check_restart) instead of the
+  /// deck's initial state.
+  const Checkpoint* restart = nullptr;
+  /// The deck as read (includes expanded, overrides listed), kept in the checkpoints written.
+  std::string deck_text;
+};
+
+ADAPTSPH_API RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer = {},
+                            const RunOptions& options = {});
+
+/// Why `checkpoint` cannot continue `plan`: the settings that changed and may not (the
+/// dimension, a material's parameters, the kernel: every setting but the end time, the step limit
+/// and [Outputs]), and another build; empty when it can. `force` keeps only
+/// what makes reading the state impossible.
+ADAPTSPH_API std::vector<std::string> check_restart(const Plan& plan, const Checkpoint& checkpoint, bool force);
+
+/// Asks a running run() to stop after the current step as if its end time were reached (outputs
+/// and a last checkpoint written): what SIGINT and SIGTERM do in `adaptsph run`. Async-signal-safe.
+ADAPTSPH_API void request_stop(int signal);
+/// The signal that asked for the stop, 0 if none.
+ADAPTSPH_API int stop_requested();
 
 }  // namespace adaptsph

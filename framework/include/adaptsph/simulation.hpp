@@ -59,6 +59,10 @@ class ADAPTSPH_API Simulation {
   /// Triangle-mesh bodies ([Bodies]), found by name by the contact modules.
   BodyRegistry bodies;
 
+  /// Set by an output (hdf5_checkpoint) when a checkpoint is due: the run writes the whole state
+  /// to this file at the end of the step, after every output, and clears it.
+  std::filesystem::path checkpoint_request;
+
   /// Where modules report progress (the terminal in `adaptsph run`).
   std::ostream& log() const { return *log_; }
   void set_log(std::ostream& out) { log_ = &out; }

@@ -3,6 +3,7 @@
 #include <adaptsph/dimension.hpp>
 #include <adaptsph/groups.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -327,6 +328,31 @@ class Coarsening : public Module {
   void setup(Simulation& sim) override {
     groups_.resolve(sim.particles, params_.where("groups"));
     publish(sim, {});
+  }
+
+  void save_state(StateWriter& w, const Simulation&) const override {
+    const MergeReport& t = totals_;
+    w.write("counts", std::vector<std::int64_t>{static_cast<std::int64_t>(t.merges), static_cast<std::int64_t>(t.merged),
+                                                static_cast<std::int64_t>(t.families_restored),
+                                                static_cast<std::int64_t>(t.refused_angular_momentum),
+                                                static_cast<std::int64_t>(t.refused_smoothing_length),
+                                                static_cast<std::int64_t>(t.smoothing_length_raised)});
+    w.write("energies", std::vector<double>{t.max_angular_momentum_error, t.kinetic_energy_change, t.velocity_spread_energy});
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    const auto c = r.integers("counts");
+    const auto e = r.reals("energies");
+    if (c.size() != 6 || e.size() != 3) throw RunError("checkpoint: the coarsening totals have the wrong size");
+    MergeReport& t = totals_;
+    t.merges = static_cast<std::size_t>(c[0]);
+    t.merged = static_cast<std::size_t>(c[1]);
+    t.families_restored = static_cast<std::size_t>(c[2]);
+    t.refused_angular_momentum = static_cast<std::size_t>(c[3]);
+    t.refused_smoothing_length = static_cast<std::size_t>(c[4]);
+    t.smoothing_length_raised = static_cast<std::size_t>(c[5]);
+    t.max_angular_momentum_error = e[0];
+    t.kinetic_energy_change = e[1];
+    t.velocity_spread_energy = e[2];
   }
 
   void run(Stage, Simulation& sim) override {

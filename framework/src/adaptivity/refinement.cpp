@@ -4,6 +4,7 @@
 #include <adaptsph/groups.hpp>
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
+#include <adaptsph/state.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -154,6 +155,15 @@ class Refinement : public Module {
               << " children, density disturbance E = " << pattern_->disturbance << " m^2/h^" << sim.dimension()
               << '\n';
     publish(sim, 0);
+  }
+
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("children_total", static_cast<std::int64_t>(total_children_));
+    w.write("kinetic_energy_change_total", kinetic_energy_change_);
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    total_children_ = static_cast<std::size_t>(r.integer("children_total"));
+    kinetic_energy_change_ = r.real("kinetic_energy_change_total");
   }
 
   void run(Stage, Simulation& sim) override {

@@ -424,6 +424,18 @@ void apply_located_overrides(Deck& deck, const std::vector<DeckOverride>& overri
       if (slash == std::string::npos) break;
       std::string seg = o.path.substr(seg_start, slash - seg_start);
       DeckBlock* next = block->child(seg);
+      // 'Outputs/checkpoint/type=hdf5_checkpoint' adds a module block: its type names what it is,
+      // and its schema checks the rest (further overrides set its other keys).
+      const bool adds_module_block = !next && !block->path.empty() && o.path.find('/', slash + 1) == std::string::npos &&
+                                     o.path.substr(slash + 1) == "type";
+      if (adds_module_block) {
+        DeckBlock added;
+        added.name = seg;
+        added.path = block->path + "/" + seg;
+        added.location = part(seg_start, seg.size());
+        block->children.push_back(std::move(added));
+        next = &block->children.back();
+      }
       if (!next) {
         diag.error(part(seg_start, seg.size()),
                    "the deck has no block [" + (block->path.empty() ? seg : block->path + "/" + seg) + "]")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace adaptsph {
@@ -119,6 +120,42 @@ const SourceLocation& Params::where(const std::string& n) const {
   auto it = where_.find(n);
   return it == where_.end() ? none : it->second;
 }
+std::vector<std::string> Params::value_names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : values_) out.push_back(name);
+  return out;
+}
+
+std::string Params::text(const std::string& name) const {
+  auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  auto joined = [](const std::vector<std::string>& parts) {
+    std::string out;
+    for (const auto& p : parts) out += (out.empty() ? "" : " ") + p;
+    return out;
+  };
+  const Value& v = values_.at(name);
+  if (auto d = std::get_if<double>(&v)) return number(*d);
+  if (auto i = std::get_if<long long>(&v)) return std::to_string(*i);
+  if (auto b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (auto str = std::get_if<std::string>(&v)) return *str;
+  if (auto vec = std::get_if<std::vector<double>>(&v)) {
+    std::vector<std::string> parts;
+    for (double x : *vec) parts.push_back(number(x));
+    return joined(parts);
+  }
+  if (auto names = std::get_if<std::vector<std::string>>(&v)) return joined(*names);
+  if (auto e = std::get_if<Expression>(&v)) return e->text();
+  std::vector<std::string> parts;
+  for (const auto& c : std::get<VectorExpression>(v).components) parts.push_back(c.text());
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : ", ") + p;
+  return out;
+}
+
 InputError Params::param_error(const std::string& name, const std::string& message, std::vector<std::string> notes) const {
   return BlockErrors(*this).param_error(name, message, std::move(notes));
 }

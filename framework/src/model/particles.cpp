@@ -92,6 +92,18 @@ std::size_t Particles::append(std::size_t n) {
   return first;
 }
 
+void Particles::restore(std::size_t n, std::int64_t next, std::vector<std::string> groups) {
+  touch();
+  id.assign(n, 0);
+  origin.assign(n, 0);
+  level.assign(n, 0);
+  group.assign(n, 0);
+  for (auto& [name, f] : fields_) f.data.assign(n * f.components, 0.0);
+  retired.clear();
+  next_id_ = next;
+  group_names_ = std::move(groups);
+}
+
 void Particles::reserve(std::size_t n) {
   id.reserve(n);
   origin.reserve(n);

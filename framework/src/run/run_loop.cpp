@@ -1,8 +1,11 @@
 // run(): a plan from its set-up to its end time, step by step, and the checks that stop a run
 // that has gone unstable.
+#include <adaptsph/checkpoint.hpp>
+#include <adaptsph/fingerprint.hpp>
 #include <adaptsph/setup.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +17,9 @@ namespace adaptsph {
 namespace fs = std::filesystem;
 
 namespace {
+
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "request_stop is called from signal handlers");
 
 // Times and steps in diagnoses: std::to_string would print a 1e-8 s step as 0.000000.
 std::string seconds(double t) {
@@ -53,6 +59,32 @@ double stable_time_step(const Plan& plan, const Simulation& sim, double first_dt
 
 }  // namespace
 
+void request_stop(int signal) { stop_signal.store(signal); }
+int stop_requested() { return stop_signal.load(); }
+
+std::vector<std::string> check_restart(const Plan& plan, const Checkpoint& checkpoint, bool force) {
+  std::vector<std::string> problems;
+  const auto now = plan_settings(plan);
+  const auto& then = checkpoint.settings();
+  // The dimension decides how the state is read: never forced.
+  for (const auto& [key, value] : then) {
+    if (safe_to_change_on_restart(key) || (force && key != "Problem/dimension")) continue;
+    auto it = now.find(key);
+    if (it == now.end())
+      problems.push_back("'" + key + "' was " + value + " in the checkpoint's run and is not in this deck");
+    else if (it->second != value)
+      problems.push_back("'" + key + "' was " + value + " in the checkpoint's run and is " + it->second + " now");
+  }
+  if (force) return problems;
+  for (const auto& [key, value] : now)
+    if (!safe_to_change_on_restart(key) && !then.count(key))
+      problems.push_back("'" + key + "' = " + value + " is new since the checkpoint's run");
+  if (checkpoint.build() != build_fingerprint())
+    problems.push_back("the checkpoint was written by another build of adaptsph or its modules (" + checkpoint.build() +
+                       ", this one is " + build_fingerprint() + "), which need not continue it bit for bit");
+  return problems;
+}
+
 TimeStepLimit time_step_limit(const Plan& plan, const Simulation& sim) {
   TimeStepLimit limit{std::numeric_limits<double>::infinity(), "", false};
   for (const auto& m : plan.modules)
@@ -62,8 +94,9 @@ TimeStepLimit time_step_limit(const Plan& plan, const Simulation& sim) {
   return limit;
 }
 
-RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
+RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, const RunOptions& options) {
   auto wall_start = std::chrono::steady_clock::now();
+  RunCounters counters;
   Simulation sim(plan.settings, plan.variables);
   sim.set_log(log);
   for (const auto& spec : plan.scheduler.fields()) sim.particles.add_field(spec);
@@ -98,21 +131,45 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
     sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
   }
 
+  // A checkpoint asked for by an output (Simulation::checkpoint_request), after every output.
+  auto write_requested_checkpoint = [&] {
+    if (sim.checkpoint_request.empty()) return;
+    write_checkpoint(sim.checkpoint_request, plan, sim, counters, options.deck_text);
+    sim.checkpoint_request.clear();
+  };
   std::size_t initial_particles = 0;
+  RunSummary r;
   try {
     for (auto& m : plan.modules) m.module->setup(sim);
     for (auto& m : plan.framework_modules) m->setup(sim);
-    prepare_reset();
     if (sim.particles.size() == 0) throw RunError("the deck creates no particles; add a [Geometry] block");
-    // Flushed, with what setup logged: the log of a run killed later shows that it started.
     initial_particles = sim.particles.size();
-    log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
-        << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
-    run_part(StepPart::forces);
-    run_part(StepPart::record);
+    if (options.restart) {
+      // The state as the checkpoint left it at the end of its step, outputs done: the loop goes
+      // on with the next step.
+      options.restart->restore(plan, sim, counters);
+      log << "Restarted '" << plan.settings.name << "' from " << options.restart->path().string() << " at step "
+          << sim.step << ", t = " << sim.time << " s: " << sim.particles.size() << " particles, "
+          << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
+    }
+    prepare_reset();
+    if (!options.restart) {
+      // Flushed, with what setup logged: the log of a run killed later shows that it started.
+      log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
+          << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
+      run_part(StepPart::forces);
+      run_part(StepPart::record);
+      write_requested_checkpoint();
+    }
     const double end = plan.settings.end_time;
-    double first_dt = 0.0;
+    double& first_dt = counters.first_dt;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
+      if (const int signal = stop_requested()) {
+        r.stopped_by_signal = signal;
+        log << "Stopping at step " << sim.step << ", t = " << sim.time << " s: signal " << signal << " received"
+            << std::endl;
+        break;
+      }
       const double dt = stable_time_step(plan, sim, first_dt);
       if (first_dt == 0.0) first_dt = dt;
       sim.dt = std::min(dt, end - sim.time);
@@ -125,7 +182,11 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
       run_part(StepPart::adapt);
       if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
       run_part(StepPart::record);
+      write_requested_checkpoint();
     }
+    for (auto& m : plan.modules) m.module->run_ends(sim);
+    for (auto& m : plan.framework_modules) m->run_ends(sim);
+    write_requested_checkpoint();
   } catch (...) {
     finish_all();
     throw;
@@ -135,7 +196,6 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer) {
   plan.scheduler.report_timing(log, sim.output_directory() / "timing.csv");
   log << "Timing written to " << (sim.output_directory() / "timing.csv").string() << "\n\n";
   finish_all();
-  RunSummary r;
   r.steps = sim.step;
   r.time = sim.time;
   r.particles = sim.particles.size();

@@ -1,5 +1,7 @@
 #include "sph_scheme.hpp"
 
+#include <adaptsph/state.hpp>
+
 #include <adaptsph/dimension.hpp>
 #include <adaptsph/groups.hpp>
 #include <adaptsph/parallel.hpp>
@@ -264,6 +266,17 @@ class Momentum : public Module {
 
   void run(Stage, Simulation& sim) override {
     with_dimension(sim.dimension(), [&]<int D>() { compute<D>(sim); });
+  }
+
+  // The viscosity's largest mu per particle from the last force evaluation, which the next time
+  // step uses.
+  void save_state(StateWriter& w, const Simulation& sim) const override {
+    w.write("mu_max", std::span<const double>(mu_max_));
+    w.write("mu_current", static_cast<std::int64_t>(mu_revision_ == sim.particles.revision()));
+  }
+  void restore_state(const StateReader& r, Simulation& sim) override {
+    mu_max_ = r.reals("mu_max");
+    mu_revision_ = r.integer("mu_current") ? sim.particles.revision() : 0;
   }
 
   // CFL on a signal speed, a diffusive limit and an acceleration criterion, from the state of the last
