@@ -1,6 +1,8 @@
 // output/body_vtk: each body's triangle mesh as VTK XML PolyData (.vtp, base64 binary, zlib) per
 // output time, in the body's world position, with a .pvd collection per body rewritten after every
-// write. Open it in ParaView beside the particles' .pvd.
+// write. Open it in ParaView beside the particles' .pvd. Files are written to a temporary and renamed
+// into place, the .pvd after its .vtp, as output/vtk does, so a killed run leaves only whole files.
+#include "../output/atomic_file.hpp"
 #include "contact.hpp"
 
 #include <adaptsph/simulation.hpp>
@@ -108,31 +110,28 @@ class BodyVtk : public Module {
       const std::string stem = prefix_ + "_" + b.name;
       fs::path file = dir_ / (stem + num);
       vtkNew<vtkXMLPolyDataWriter> writer;
-      writer->SetFileName(file.c_str());
       writer->SetInputData(poly);
       // Inline base64, as output/vtk writes (raw appended data trips ParaView 5.11 on Debian 12).
       writer->SetDataModeToBinary();
       writer->SetCompressorTypeToZLib();
-      if (writer->Write() != 1) throw RunError("output/body_vtk: cannot write " + file.string());
+      output::write_atomically(file, "output/body_vtk", [&](const fs::path& tmp) {
+        writer->SetFileName(tmp.c_str());
+        if (writer->Write() != 1) throw RunError("output/body_vtk: cannot write " + file.string());
+      });
       s.frames.emplace_back(sim.time, file.filename().string());
       write_collection(stem, s.frames);
     }
   }
 
   void write_collection(const std::string& stem, const std::vector<std::pair<double, std::string>>& frames) const {
-    fs::path pvd = dir_ / (stem + ".pvd"), tmp = pvd;
-    tmp += ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-      char t[64];
-      for (const auto& [time, name] : frames) {
-        std::snprintf(t, sizeof t, "%.17g", time);
-        out << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << name << "\"/>\n";
-      }
-      out << "  </Collection>\n</VTKFile>\n";
+    std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+    char t[64];
+    for (const auto& [time, name] : frames) {
+      std::snprintf(t, sizeof t, "%.17g", time);
+      text += std::string("    <DataSet timestep=\"") + t + "\" part=\"0\" file=\"" + name + "\"/>\n";
     }
-    fs::rename(tmp, pvd);
+    text += "  </Collection>\n</VTKFile>\n";
+    output::write_text_atomically(dir_ / (stem + ".pvd"), "output/body_vtk", text);
   }
 
   double interval_;

@@ -1,5 +1,9 @@
 // output/vtk: one VTK XML PolyData file (.vtp, base64 binary, zlib-compressed) per output time and a
 // ParaView collection (.pvd) rewritten after every write, so a run that stops early stays viewable.
+// Both are written to a temporary and renamed into place (atomic_file.hpp), and the .pvd only after
+// its newest .vtp is complete, so a run killed at any moment leaves a collection ParaView opens whole.
+#include "atomic_file.hpp"
+
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -123,33 +127,29 @@ class VtkOutput : public Module {
     std::snprintf(num, sizeof num, "_%06zu.vtp", frames_.size());
     fs::path file = dir_ / (prefix_ + num);
     vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(file.c_str());
     writer->SetInputData(poly);
     // Binary (base64) inline data, zlib-compressed. Not raw appended data: with Debian 12's
     // patched expat (2.5.0-1+deb12u5 and later), ParaView 5.11 and VTK 9.1 readers fail to parse
     // files whose raw binary section follows the XML ("not well-formed (invalid token)").
     writer->SetDataModeToBinary();
     writer->SetCompressorTypeToZLib();
-    if (writer->Write() != 1) throw RunError("output/vtk: cannot write " + file.string());
+    output::write_atomically(file, "output/vtk", [&](const fs::path& tmp) {
+      writer->SetFileName(tmp.c_str());
+      if (writer->Write() != 1) throw RunError("output/vtk: cannot write " + file.string());
+    });
     frames_.emplace_back(sim.time, file.filename().string());
     write_collection();
   }
 
   void write_collection() const {
-    fs::path pvd = dir_ / (prefix_ + ".pvd");
-    fs::path tmp = pvd;
-    tmp += ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-      char t[64];
-      for (const auto& [time, name] : frames_) {
-        std::snprintf(t, sizeof t, "%.17g", time);
-        out << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << name << "\"/>\n";
-      }
-      out << "  </Collection>\n</VTKFile>\n";
+    std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+    char t[64];
+    for (const auto& [time, name] : frames_) {
+      std::snprintf(t, sizeof t, "%.17g", time);
+      text += std::string("    <DataSet timestep=\"") + t + "\" part=\"0\" file=\"" + name + "\"/>\n";
     }
-    fs::rename(tmp, pvd);  // atomic, so ParaView never reads half a file
+    text += "  </Collection>\n</VTKFile>\n";
+    output::write_text_atomically(dir_ / (prefix_ + ".pvd"), "output/vtk", text);
   }
 
   double interval_;
