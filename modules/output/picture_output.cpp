@@ -1,7 +1,10 @@
 // output/picture: a PNG picture of a 2D run per output time, drawn in software (no display, no
 // Python): each particle a square of its own area m / rho coloured by one field through viridis,
 // refined particles outlined, a colour bar with its numbers, the field and the time written in a
-// built-in 5x7 bitmap font. Files: <prefix>-NNNN.png per output time and <prefix>.png, the latest.
+// built-in 5x7 bitmap font. Files: <prefix>-NNNN.png per output time and <prefix>.png, the latest;
+// each written to a temporary and renamed into place (atomic_file.hpp), so a kill leaves no half picture.
+#include "atomic_file.hpp"
+
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
 
@@ -446,18 +449,21 @@ class PictureOutput : public Module {
     char num[32];
     std::snprintf(num, sizeof num, "-%04d.png", written_);
     const fs::path file = dir_ / (prefix_ + num);
-    write_png(img, file);
-    // The latest picture under one fixed name, replaced atomically so a viewer never sees half a file.
-    const fs::path latest = dir_ / (prefix_ + ".png"), tmp = dir_ / (prefix_ + ".png.tmp");
-    std::error_code ec;
-    fs::copy_file(file, tmp, fs::copy_options::overwrite_existing, ec);
-    if (!ec) fs::rename(tmp, latest, ec);
-    if (ec) throw RunError("output/picture: cannot write " + latest.string() + ": " + ec.message());
+    output::write_atomically(file, "output/picture", [&](const fs::path& tmp) {
+      if (!write_png(img, tmp)) throw RunError("output/picture: cannot write " + file.string());
+    });
+    // The latest picture under one fixed name, a copy of the one just written.
+    const fs::path latest = dir_ / (prefix_ + ".png");
+    output::write_atomically(latest, "output/picture", [&](const fs::path& tmp) {
+      std::error_code ec;
+      fs::copy_file(file, tmp, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw RunError("output/picture: cannot write " + latest.string() + ": " + ec.message());
+    });
     ++written_;
     last_time_ = sim.time;
   }
 
-  static void write_png(const Image& img, const fs::path& file) {
+  static bool write_png(const Image& img, const fs::path& file) {
     vtkNew<vtkImageData> data;
     data->SetDimensions(img.width, img.height, 1);
     data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
@@ -470,7 +476,7 @@ class PictureOutput : public Module {
     writer->SetFileName(file.c_str());
     writer->SetInputData(data);
     writer->Write();
-    if (writer->GetErrorCode() != 0 || !fs::exists(file)) throw RunError("output/picture: cannot write " + file.string());
+    return writer->GetErrorCode() == 0 && fs::exists(file);
   }
 
   double interval_;
