@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <string>
 
 namespace adaptsph {
 namespace {
@@ -91,32 +92,36 @@ class History : public Module {
         ang[2] += m[i] * (xi[0] * vi[1] - xi[1] * vi[0]);
       }
     }
+    // The row is built whole and leaves in one write, after which the stream's buffer is empty
+    // again: a run killed at any moment leaves whole rows (the header goes with the first one).
+    std::string row;
     if (!header_written_) {
       // Columns are fixed by the first row; monitors published later are not added.
-      out_ << "time,step,dt,particles,mass";
-      for (int d = 0; d < D; ++d) out_ << ",momentum_" << "xyz"[d];
-      if (D == 2) out_ << ",angular_momentum_z";
-      else out_ << ",angular_momentum_x,angular_momentum_y,angular_momentum_z";
-      out_ << ",kinetic_energy";
-      if (e) out_ << ",internal_energy";
-      if (vm) out_ << ",max_von_mises";
+      row += "time,step,dt,particles,mass";
+      for (int d = 0; d < D; ++d) row += std::string(",momentum_") + "xyz"[d];
+      if (D == 2) row += ",angular_momentum_z";
+      else row += ",angular_momentum_x,angular_momentum_y,angular_momentum_z";
+      row += ",kinetic_energy";
+      if (e) row += ",internal_energy";
+      if (vm) row += ",max_von_mises";
       for (const auto& [name, value] : sim.monitors) {
         monitors_.push_back(name);
-        out_ << ',' << name;
+        row += ',' + name;
       }
-      for (const auto& r : reductions_) out_ << ',' << r.text;
-      out_ << '\n';
+      for (const auto& r : reductions_) row += ',' + r.text;
+      row += '\n';
       header_written_ = true;
     }
     char buf[64];
     auto put = [&](double value) {
       std::snprintf(buf, sizeof buf, ",%.17g", value);
-      out_ << buf;
+      row += buf;
     };
     std::snprintf(buf, sizeof buf, "%.17g", sim.time);
-    out_ << buf << ',' << sim.step;
+    row += buf;
+    row += ',' + std::to_string(sim.step);
     put(sim.dt);
-    out_ << ',' << p.size();
+    row += ',' + std::to_string(p.size());
     put(mass);
     for (int d = 0; d < D; ++d) put(mom[d]);
     if (D == 2) put(ang[2]);
@@ -129,7 +134,8 @@ class History : public Module {
       put(it == sim.monitors.end() ? 0.0 : it->second);
     }
     for (const auto& r : reductions_) put(output::reduce(r, p));
-    out_ << '\n';
+    row += '\n';
+    out_.write(row.data(), static_cast<std::streamsize>(row.size()));
     out_.flush();  // a run that stops early keeps every row written
     last_step_ = sim.step;
   }
