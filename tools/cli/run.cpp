@@ -53,7 +53,16 @@ struct RunTally {
     final_particles = n;
   }
 
+  // Through a temporary renamed into place, so a tool reading it never finds half of it.
   void write(const std::string& path, const char* status, const std::string& diagnosis) const {
+    const fs::path tmp = fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp");
+    write_to(tmp.string(), status, diagnosis);
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) std::cerr << "warning: could not write the run summary " << path << ": " << ec.message() << '\n';
+  }
+
+  void write_to(const std::string& path, const char* status, const std::string& diagnosis) const {
     std::ofstream out(path);
     out.precision(17);
     out << "status = " << status << "\nsteps = " << steps << "\ntime = " << time << "\nend_time = " << end_time

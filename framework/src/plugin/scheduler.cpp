@@ -126,9 +126,15 @@ void Scheduler::report_timing(std::ostream& out, const std::filesystem::path& cs
   }
   out << "  total " << std::setprecision(4) << total << " s in modules\n" << std::defaultfloat;
   if (csv.empty()) return;
-  std::ofstream f(csv);
-  f << "stage,module,calls,seconds\n";
-  for (const auto& t : tasks_) f << to_string(t.stage) << ",\"" << t.label << "\"," << t.calls << ',' << t.seconds << '\n';
+  // Through a temporary renamed into place: a run killed meanwhile leaves no half file.
+  const std::filesystem::path tmp = csv.parent_path() / ("." + csv.filename().string() + ".tmp");
+  {
+    std::ofstream f(tmp);
+    f << "stage,module,calls,seconds\n";
+    for (const auto& t : tasks_) f << to_string(t.stage) << ",\"" << t.label << "\"," << t.calls << ',' << t.seconds << '\n';
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, csv, ec);
 }
 
 }  // namespace adaptsph
