@@ -257,7 +257,9 @@ void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& 
     root.write("step", static_cast<std::int64_t>(sim.step));
     root.write("first_dt", counters.first_dt);
     root.write("dimension", static_cast<std::int64_t>(sim.dimension()));
-    root.write("build", build_fingerprint());
+    // Hashed once: the libraries a run has loaded do not change during it.
+    static const std::string build = build_fingerprint();
+    root.write("build", build);
     root.write("deck", deck_text);
     std::vector<std::string> keys, values;
     for (const auto& [k, v] : plan_settings(plan)) {
