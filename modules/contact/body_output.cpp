@@ -3,6 +3,7 @@
 // write. Open it in ParaView beside the particles' .pvd. Files are written to a temporary and renamed
 // into place, the .pvd after its .vtp, as output/vtk does, so a killed run leaves only whole files.
 #include "../output/atomic_file.hpp"
+#include "../output/output_schedule.hpp"
 #include "contact.hpp"
 
 #include <adaptsph/simulation.hpp>
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 class BodyVtk : public Module {
  public:
   explicit BodyVtk(const ModuleArgs& a)
-      : interval_(a.params.real("interval")),
+      : schedule_(a.params.real("interval")),
         names_(a.params.names("bodies")),
         errors_(a.params),
         prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
@@ -40,10 +41,9 @@ class BodyVtk : public Module {
 
   void run(Stage, Simulation& sim) override {
     if (!resolved_) resolve(sim);
-    if (sim.time + 1e-12 * std::max(1.0, interval_) < next_ && sim.time < sim.settings().end_time * (1 - 1e-12)) return;
+    if (!schedule_.due(sim)) return;
     write(sim);
-    if (interval_ > 0)
-      while (next_ <= sim.time * (1 + 1e-12)) next_ += interval_;
+    schedule_.wrote(sim.time);
   }
 
   void finish(Simulation& sim) override {
@@ -54,7 +54,7 @@ class BodyVtk : public Module {
   }
 
   void save_state(StateWriter& w, const Simulation&) const override {
-    w.write("next_output_time", next_);
+    schedule_.save(w);
     w.write("last_time", last_time_);
     for (const auto& s : series_) {
       std::vector<double> times;
@@ -68,7 +68,7 @@ class BodyVtk : public Module {
     }
   }
   void restore_state(const StateReader& r, Simulation& sim) override {
-    next_ = r.real("next_output_time");
+    schedule_.restore(r);
     last_time_ = r.real("last_time");
     if (!resolved_) resolve(sim);
     for (auto& s : series_) {
@@ -162,12 +162,12 @@ class BodyVtk : public Module {
     output::write_text_atomically(dir_ / (stem + ".pvd"), "output/body_vtk", text);
   }
 
-  double interval_;
+  output::OutputSchedule schedule_;
   std::vector<std::string> names_;
   BlockErrors errors_;
   std::string prefix_;
   fs::path dir_;
-  double next_ = 0.0, last_time_ = -1.0;
+  double last_time_ = -1.0;
   bool resolved_ = false;
   std::vector<Series> series_;
 };
