@@ -24,12 +24,14 @@ class CheckpointOutput : public Module {
         every_(a.params.integer("every")),
         wall_interval_(a.params.real("wall_interval")),
         keep_(static_cast<std::size_t>(a.params.integer("keep"))),
-        prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name) {}
+        prefix_(a.params.has("file_prefix") ? a.params.string("file_prefix") : a.block_name),
+        before_failure_(a.params.boolean("before_failure")) {}
 
   void declare(ModuleDeclaration& d) override { d.runs_at(Stage::output); }
 
   void setup(Simulation& sim) override {
     dir_ = sim.output_directory();
+    if (before_failure_) sim.failure_checkpoint = dir_ / prefix_;
     schedule_.restart();
     last_wall_ = std::chrono::steady_clock::now();
   }
@@ -90,6 +92,7 @@ class CheckpointOutput : public Module {
   double wall_interval_;
   std::size_t keep_;
   std::string prefix_;
+  bool before_failure_;
   fs::path dir_;
   std::vector<std::string> written_;
   long long last_step_ = -1;
@@ -110,6 +113,10 @@ void register_checkpoint(Registrar& r) {
       .at_least(0);
   s.integer("keep", "how many of the newest checkpoints to keep").optional("2").at_least(1);
   s.string("file_prefix", "file name prefix (default: the block name)").optional();
+  s.boolean("before_failure",
+            "keep the state before each step in memory, and when a step fails (a non-finite state, a collapsing time "
+            "step) write it as a checkpoint of the step before (a copy of the particle fields per step)")
+      .optional("true");
   r.add<CheckpointOutput>(std::move(s));
 }
 

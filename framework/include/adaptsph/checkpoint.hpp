@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 
 namespace adaptsph {
@@ -26,8 +27,30 @@ struct RunCounters {
 /// variables as "name"), from the plan: what a restart compares with the checkpoint's.
 ADAPTSPH_API std::map<std::string, std::string> plan_settings(const Plan& plan);
 
-/// Writes the state to `path` through a temporary file renamed into place, so that a reader (or
-/// a restart after a kill) never finds a partial checkpoint under that name.
+/// A checkpoint's content held in memory: what the run keeps of the state before each step, so
+/// that a step that fails can leave the state it started from.
+class ADAPTSPH_API StateImage {
+ public:
+  StateImage();
+  ~StateImage();
+  StateImage(const StateImage&) = delete;
+  StateImage& operator=(const StateImage&) = delete;
+  /// Copies the state: particles, clock, monitors, bodies, every module's own state.
+  void capture(const Plan& plan, const Simulation& sim, const RunCounters& counters);
+  bool empty() const;
+  long long step() const;  ///< of the state captured
+  /// Through a temporary file renamed into place, so that a reader (or a restart after a kill)
+  /// never finds a partial checkpoint under that name.
+  /// With the run's settings (plan_settings) and deck text, which a restart checks.
+  void write(const std::filesystem::path& path, const std::map<std::string, std::string>& settings,
+             const std::string& deck_text) const;
+  struct Data;
+
+ private:
+  std::unique_ptr<Data> data_;
+};
+
+/// Writes the state to `path` (StateImage::capture, then write).
 ADAPTSPH_API void write_checkpoint(const std::filesystem::path& path, const Plan& plan, const Simulation& sim,
                                    const RunCounters& counters, const std::string& deck_text);
 

@@ -62,6 +62,9 @@ class ADAPTSPH_API Simulation {
   /// Set by an output (hdf5_checkpoint) when a checkpoint is due: the run writes the whole state
   /// to this file at the end of the step, after every output, and clears it.
   std::filesystem::path checkpoint_request;
+  /// Set by output/hdf5_checkpoint to a file stem ("out/checkpoint"): the run then keeps the state
+  /// before each step, and when a step fails writes it as <stem>-<step>.h5 before it stops.
+  std::filesystem::path failure_checkpoint;
 
   /// Where modules report progress (the terminal in `adaptsph run`).
   std::ostream& log() const { return *log_; }

@@ -424,10 +424,11 @@ void apply_located_overrides(Deck& deck, const std::vector<DeckOverride>& overri
       if (slash == std::string::npos) break;
       std::string seg = o.path.substr(seg_start, slash - seg_start);
       DeckBlock* next = block->child(seg);
-      // 'Outputs/checkpoint/type=hdf5_checkpoint' adds a module block: its type names what it is,
-      // and its schema checks the rest (further overrides set its other keys).
-      const bool adds_module_block = !next && !block->path.empty() && o.path.find('/', slash + 1) == std::string::npos &&
-                                     o.path.substr(slash + 1) == "type";
+      // 'Outputs/checkpoint/type=hdf5_checkpoint' adds a module block (and [Outputs] when the deck
+      // has none): its type names what it is, the deck's layout and the module's schema check the
+      // rest (further overrides set its other keys).
+      const std::size_t last_slash = o.path.rfind('/');
+      const bool adds_module_block = !next && o.path.substr(last_slash + 1) == "type";
       if (adds_module_block) {
         DeckBlock added;
         added.name = seg;

@@ -242,14 +242,79 @@ bool safe_to_change_on_restart(const std::string& setting) {
          setting.rfind("Outputs/", 0) == 0;
 }
 
-void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& sim, const RunCounters& counters,
-                      const std::string& deck_text) {
-  quiet_hdf5();
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
-  try {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) throw RunError("checkpoint: cannot create " + tmp.string());
-    Hdf5Writer root(file, "");
+// A state held in memory, group by group, as the file will hold it.
+struct StateImage::Data {
+  struct Entry {
+    enum class Kind { reals, integers, text } kind = Kind::reals;
+    std::vector<double> reals;
+    std::vector<std::int64_t> integers;
+    std::string text;
+    std::vector<std::size_t> shape;  ///< of an array: {n} or {rows, columns}
+  };
+  struct Group {
+    std::string path;  ///< "" for the file's root
+    std::vector<std::pair<std::string, Entry>> entries;
+  };
+  std::vector<Group> groups;
+  long long step = -1;
+};
+
+namespace {
+
+class MemoryWriter : public StateWriter {
+ public:
+  explicit MemoryWriter(StateImage::Data::Group& g) : g_(g) {}
+  using StateWriter::write;
+  using Entry = StateImage::Data::Entry;
+  void write(const std::string& name, std::span<const double> values) override {
+    Entry e;
+    e.reals.assign(values.begin(), values.end());
+    e.shape = {values.size()};
+    g_.entries.emplace_back(name, std::move(e));
+  }
+  void write(const std::string& name, std::span<const std::int64_t> values) override {
+    Entry e;
+    e.kind = Entry::Kind::integers;
+    e.integers.assign(values.begin(), values.end());
+    e.shape = {values.size()};
+    g_.entries.emplace_back(name, std::move(e));
+  }
+  void write(const std::string& name, const std::string& text) override {
+    Entry e;
+    e.kind = Entry::Kind::text;
+    e.text = text;
+    g_.entries.emplace_back(name, std::move(e));
+  }
+  /// A particle field: one row per particle.
+  void matrix(const std::string& name, const std::vector<double>& values, std::size_t rows, std::size_t columns) {
+    Entry e;
+    e.reals = values;
+    e.shape = {rows, columns};
+    g_.entries.emplace_back(name, std::move(e));
+  }
+
+ private:
+  StateImage::Data::Group& g_;
+};
+
+}  // namespace
+
+StateImage::StateImage() : data_(std::make_unique<Data>()) {}
+StateImage::~StateImage() = default;
+bool StateImage::empty() const { return data_->step < 0; }
+long long StateImage::step() const { return data_->step; }
+
+void StateImage::capture(const Plan& plan, const Simulation& sim, const RunCounters& counters) {
+  auto& groups = data_->groups;
+  groups.clear();
+  // Groups are kept in a vector the writers point into: reserve, so that none moves.
+  groups.reserve(16 + sim.bodies.size() + plan.modules.size() + plan.framework_modules.size());
+  auto group = [&](const std::string& path) -> MemoryWriter {
+    groups.push_back({path, {}});
+    return MemoryWriter(groups.back());
+  };
+  {
+    MemoryWriter root = group("");
     root.write("format", std::string(kFormat));
     root.write("version", kVersion);
     root.write("time", sim.time);
@@ -260,83 +325,106 @@ void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& 
     // Hashed once: the libraries a run has loaded do not change during it.
     static const std::string build = build_fingerprint();
     root.write("build", build);
-    root.write("deck", deck_text);
-    std::vector<std::string> keys, values;
-    for (const auto& [k, v] : plan_settings(plan)) {
-      keys.push_back(k);
-      values.push_back(v);
+  }
+  const Particles& p = sim.particles;
+  {
+    MemoryWriter w = group("particles");
+    w.write("id", std::span<const std::int64_t>(p.id));
+    w.write("origin", std::span<const std::int64_t>(p.origin));
+    std::vector<std::int64_t> level(p.level.begin(), p.level.end()), grp(p.group.begin(), p.group.end());
+    w.write("level", std::span<const std::int64_t>(level));
+    w.write("group", std::span<const std::int64_t>(grp));
+    w.write("next_id", p.next_id());
+    w.write("group_names", p.group_names());
+    w.write("field_names", p.field_names());
+  }
+  {
+    MemoryWriter w = group("particles/fields");
+    for (const auto& name : p.field_names()) {
+      const FieldArray& f = p.field(name);
+      w.matrix(name, f.data, p.size(), static_cast<std::size_t>(f.components));
+    }
+  }
+  {
+    // The particles refinement replaced, which a family merge restores.
+    MemoryWriter w = group("particles/retired");
+    std::vector<std::int64_t> ids, origins, children;
+    std::vector<double> h;
+    for (const auto& [id, r] : p.retired) {
+      ids.push_back(id);
+      origins.push_back(r.origin);
+      children.push_back(r.children);
+      h.push_back(r.h);
+    }
+    w.write("id", std::span<const std::int64_t>(ids));
+    w.write("origin", std::span<const std::int64_t>(origins));
+    w.write("children", std::span<const std::int64_t>(children));
+    w.write("h", std::span<const double>(h));
+  }
+  {
+    MemoryWriter w = group("monitors");
+    std::vector<std::string> names;
+    std::vector<double> v;
+    for (const auto& [name, value] : sim.monitors) {
+      names.push_back(name);
+      v.push_back(value);
+    }
+    w.write("names", names);
+    w.write("values", std::span<const double>(v));
+  }
+  group("bodies");
+  for (const auto& name : sim.bodies.names()) {
+    const Body& b = *sim.bodies.find(name);
+    MemoryWriter w = group("bodies/" + name);
+    w.write("position", std::span<const double>(b.position));
+    w.write("rotation", std::span<const double>(b.rotation));
+    w.write("velocity", std::span<const double>(b.velocity));
+    w.write("angular_velocity", std::span<const double>(b.angular_velocity));
+    w.write("contact_force", std::span<const double>(b.contact_force));
+    w.write("contact_torque", std::span<const double>(b.contact_torque));
+  }
+  for (const auto& [name, module] : modules_by_group(plan)) {
+    MemoryWriter w = group(name);
+    module->save_state(w, sim);
+  }
+  data_->step = sim.step;
+}
+
+void StateImage::write(const fs::path& path, const std::map<std::string, std::string>& settings,
+                       const std::string& deck_text) const {
+  quiet_hdf5();
+  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
+  try {
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) throw RunError("checkpoint: cannot create " + tmp.string());
+    for (const auto& g : data_->groups) {
+      Handle group(g.path.empty() ? H5Gopen2(file, "/", H5P_DEFAULT) : create_group(file, g.path), H5Gclose);
+      if (!group.ok()) throw RunError("checkpoint: cannot write the group '" + g.path + "' in " + tmp.string());
+      Hdf5Writer w(group, g.path);
+      for (const auto& [name, e] : g.entries) {
+        using Kind = Data::Entry::Kind;
+        if (e.kind == Kind::text)
+          w.write(name, e.text);
+        else if (e.kind == Kind::integers)
+          w.write(name, std::span<const std::int64_t>(e.integers));
+        else if (e.shape.size() == 2)
+          w.matrix(name, e.reals, e.shape[0], e.shape[1]);
+        else
+          w.write(name, std::span<const double>(e.reals));
+      }
     }
     {
+      Hdf5Writer root(file, "");
+      root.write("deck", deck_text);
+      std::vector<std::string> keys, values;
+      for (const auto& [k, v] : settings) {
+        keys.push_back(k);
+        values.push_back(v);
+      }
       Handle g(create_group(file, "settings"), H5Gclose);
       Hdf5Writer w(g, "settings");
       w.write("names", keys);
       w.write("values", values);
-    }
-
-    const Particles& p = sim.particles;
-    {
-      Handle g(create_group(file, "particles"), H5Gclose);
-      Hdf5Writer w(g, "particles");
-      w.write("id", std::span<const std::int64_t>(p.id));
-      w.write("origin", std::span<const std::int64_t>(p.origin));
-      std::vector<std::int64_t> level(p.level.begin(), p.level.end()), group(p.group.begin(), p.group.end());
-      w.write("level", std::span<const std::int64_t>(level));
-      w.write("group", std::span<const std::int64_t>(group));
-      w.write("next_id", p.next_id());
-      w.write("group_names", p.group_names());
-      w.write("field_names", p.field_names());
-      Handle fields(create_group(g, "fields"), H5Gclose);
-      Hdf5Writer fw(fields, "particles/fields");
-      for (const auto& name : p.field_names()) {
-        const FieldArray& f = p.field(name);
-        fw.matrix(name, f.data, p.size(), static_cast<std::size_t>(f.components));
-      }
-      // The particles refinement replaced, which a family merge restores.
-      Handle retired(create_group(g, "retired"), H5Gclose);
-      Hdf5Writer rw(retired, "particles/retired");
-      std::vector<std::int64_t> ids, origins, children;
-      std::vector<double> h;
-      for (const auto& [id, r] : p.retired) {
-        ids.push_back(id);
-        origins.push_back(r.origin);
-        children.push_back(r.children);
-        h.push_back(r.h);
-      }
-      rw.write("id", std::span<const std::int64_t>(ids));
-      rw.write("origin", std::span<const std::int64_t>(origins));
-      rw.write("children", std::span<const std::int64_t>(children));
-      rw.write("h", std::span<const double>(h));
-    }
-    {
-      Handle g(create_group(file, "monitors"), H5Gclose);
-      Hdf5Writer w(g, "monitors");
-      std::vector<std::string> names;
-      std::vector<double> v;
-      for (const auto& [name, value] : sim.monitors) {
-        names.push_back(name);
-        v.push_back(value);
-      }
-      w.write("names", names);
-      w.write("values", std::span<const double>(v));
-    }
-    {
-      Handle g(create_group(file, "bodies"), H5Gclose);
-      for (const auto& name : sim.bodies.names()) {
-        const Body& b = *sim.bodies.find(name);
-        Handle bg(create_group(g, name), H5Gclose);
-        Hdf5Writer w(bg, "bodies/" + name);
-        w.write("position", std::span<const double>(b.position));
-        w.write("rotation", std::span<const double>(b.rotation));
-        w.write("velocity", std::span<const double>(b.velocity));
-        w.write("angular_velocity", std::span<const double>(b.angular_velocity));
-        w.write("contact_force", std::span<const double>(b.contact_force));
-        w.write("contact_torque", std::span<const double>(b.contact_torque));
-      }
-    }
-    for (const auto& [group, module] : modules_by_group(plan)) {
-      Handle g(create_group(file, group), H5Gclose);
-      Hdf5Writer w(g, group);
-      module->save_state(w, sim);
     }
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw RunError("checkpoint: cannot write " + tmp.string());
   } catch (...) {
@@ -349,6 +437,12 @@ void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& 
   if (ec) throw RunError("checkpoint: cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
 }
 
+void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& sim, const RunCounters& counters,
+                      const std::string& deck_text) {
+  StateImage image;
+  image.capture(plan, sim, counters);
+  image.write(path, plan_settings(plan), deck_text);
+}
 Checkpoint::Checkpoint(fs::path path) : path_(std::move(path)) {
   quiet_hdf5();
   std::error_code ec;

@@ -137,6 +137,8 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
     write_checkpoint(sim.checkpoint_request, plan, sim, counters, options.deck_text);
     sim.checkpoint_request.clear();
   };
+  // The state before the step being taken, when an output asks for it (Simulation::failure_checkpoint).
+  StateImage before_step;
   std::size_t initial_particles = 0;
   RunSummary r;
   try {
@@ -170,6 +172,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
             << std::endl;
         break;
       }
+      if (!sim.failure_checkpoint.empty()) before_step.capture(plan, sim, counters);
       const double dt = stable_time_step(plan, sim, first_dt);
       if (first_dt == 0.0) first_dt = dt;
       sim.dt = std::min(dt, end - sim.time);
@@ -187,6 +190,21 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
     for (auto& m : plan.modules) m.module->run_ends(sim);
     for (auto& m : plan.framework_modules) m->run_ends(sim);
     write_requested_checkpoint();
+  } catch (const RunError&) {
+    if (!before_step.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "-%09lld.h5", before_step.step());
+      const fs::path file = sim.failure_checkpoint.string() + name;
+      try {
+        before_step.write(file, plan_settings(plan), options.deck_text);
+        log << "The state before the failing step: " << file.string() << " (restart from it with --restart)"
+            << std::endl;
+      } catch (const RunError& e) {
+        log << "warning: " << e.what() << std::endl;
+      }
+    }
+    finish_all();
+    throw;
   } catch (...) {
     finish_all();
     throw;
