@@ -14,6 +14,7 @@ packages=(
   paraview                                    # pvbatch, for the ParaView test (tests/paraview)
   xvfb xauth                                  # xvfb-run: a display for pvbatch renders (docs pictures)
   python3-matplotlib                          # the pictures of `adaptsph pattern-map` and `adaptsph study`
+  python3-h5py                                # the checkpoint layout test reads a checkpoint as a user would (tests/restart)
   calculix-ccx                                # ccx: the notched specimen's FE reference (tools/fe, tests/notched)
   gmsh                                        # its mesh (tools/fe/notched_reference.py)
 )
