@@ -35,6 +35,11 @@ class ADAPTSPH_API ModuleLoader {
   /// Loads one library, checking ABI and build fingerprint first; throws InputError naming the file.
   void load(const std::filesystem::path& library);
 
+  /// The libraries this process opened only to index them (canonical paths), never loaded for
+  /// use: the dynamic loader may keep them mapped after they are let go, and only when the index
+  /// was stale, so they are no part of the build a run is made with (build_fingerprint()).
+  static std::set<std::filesystem::path> index_only_libraries();
+
  private:
   std::vector<std::filesystem::path> libraries();
   void build_index();

@@ -29,6 +29,16 @@ fs::path framework_module_dir() {
 
 bool is_library(const fs::path& p) { return p.extension() == ".so"; }
 
+// Process-wide, for index_only_libraries(): every loader's opened and loaded libraries.
+std::set<fs::path>& opened_for_index() {
+  static std::set<fs::path> s;
+  return s;
+}
+std::set<fs::path>& loaded_for_use() {
+  static std::set<fs::path> s;
+  return s;
+}
+
 InputError load_error(const fs::path& file, const std::string& what, std::vector<std::string> notes = {}) {
   return InputError(SourceLocation{}, "cannot load module library " + file.string() + ": " + what, std::move(notes));
 }
@@ -183,6 +193,7 @@ void ModuleLoader::build_index() {
     if (it == cache.end() || it->second.first != st) {
       // Not indexed yet: open it once to learn its names, then let it go.
       std::vector<ModuleName> names;
+      opened_for_index().insert(lib);
       {
         Library l = open_library(lib);
         for (const auto& e : l.registrar.entries()) names.emplace_back(e.schema.category, e.schema.name);
@@ -212,6 +223,14 @@ void ModuleLoader::load(const fs::path& file) {
   std::shared_ptr<const void> keep = lib.handle;
   registry_.add(key, keep, std::move(lib.registrar));
   loaded_.insert(key);
+  loaded_for_use().insert(key);
+}
+
+std::set<fs::path> ModuleLoader::index_only_libraries() {
+  std::set<fs::path> out;
+  for (const auto& lib : opened_for_index())
+    if (!loaded_for_use().count(lib)) out.insert(lib);
+  return out;
 }
 
 std::set<ModuleName> ModuleLoader::load_providers(const std::set<ModuleName>& names) {

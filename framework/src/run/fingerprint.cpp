@@ -1,4 +1,5 @@
 #include <adaptsph/fingerprint.hpp>
+#include <adaptsph/module_loader.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -41,6 +42,9 @@ std::string build_fingerprint() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) f.add_file(exe);
+  // Not the libraries a stale module index opened and let go, which may still be mapped: a run
+  // right after a build would otherwise fingerprint differently from the next one.
+  const auto index_only = ModuleLoader::index_only_libraries();
   std::ifstream maps("/proc/self/maps");
   std::vector<std::string> libraries;
   std::string line;
@@ -49,7 +53,7 @@ std::string build_fingerprint() {
     if (slash == std::string::npos) continue;
     const std::string path = line.substr(slash);
     if (path.rfind("/usr/", 0) == 0 || path.rfind("/lib", 0) == 0) continue;  // the system's
-    if (path.find(".so") == std::string::npos) continue;
+    if (path.find(".so") == std::string::npos || index_only.count(path)) continue;
     libraries.push_back(path);
   }
   std::sort(libraries.begin(), libraries.end());
