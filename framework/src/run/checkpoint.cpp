@@ -294,8 +294,12 @@ void write_checkpoint(const fs::path& path, const Plan& plan, const Simulation& 
       Hdf5Writer rw(retired, "particles/retired");
       std::vector<std::int64_t> ids, origins, children;
       std::vector<double> h;
-      for (const auto& [id, r] : p.retired) {
-        ids.push_back(id);
+      // By id: the map's own order depends on its history, and a restarted run's checkpoint should
+      // be the same file as an uninterrupted run's.
+      for (const auto& [id, r] : p.retired) ids.push_back(id);
+      std::sort(ids.begin(), ids.end());
+      for (const auto id : ids) {
+        const Particles::Retired& r = p.retired.at(id);
         origins.push_back(r.origin);
         children.push_back(r.children);
         h.push_back(r.h);
