@@ -24,6 +24,7 @@ add_subdirectory(neighbours) # neighbour search against brute force, update() cr
 add_subdirectory(geometry)   # lattices, holes, region groups
 add_subdirectory(paraview)   # a run's .pvd opened with pvbatch the way a user would (label: paraview)
 add_subdirectory(crash)      # output files a kill -9 leaves: complete and readable (label: crash); after paraview, whose pvbatch probe it uses
+add_subdirectory(restart)    # checkpoint and restart through the executable: bit-identical continuation, bad checkpoints, SIGTERM (label: restart)
 add_subdirectory(physics)    # verification against analytic references, runs of seconds (label: physics)
 add_subdirectory(sdk)        # install + out-of-tree plugin
 add_subdirectory(patterns)     # refinement patterns: offsets, optimised masses, the pattern tool

@@ -1,0 +1,17 @@
+# Checkpoint and restart through the executable (issue 17): a run of 2N steps against N steps, a
+# checkpoint, a restart and N more, byte for byte, with one and two threads, for an elastic-plastic
+# scene, an adaptive one that refines and coarsens across the checkpoint, and a contact scene with a
+# rigid body; the settings a restart may change; bad checkpoints refused with nothing overwritten;
+# SIGTERM stopping a run with a checkpoint it continues from. The test reads the checkpoints with
+# HDF5's C API and writes foreign and altered ones with it. About a minute on one core.
+add_executable(restart_tests test_restart.cpp)
+target_include_directories(restart_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(restart_tests PRIVATE GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+target_compile_definitions(restart_tests PRIVATE
+  ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
+add_dependencies(restart_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators
+  adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_adaptivity adaptsph_contact)
+gtest_discover_tests(restart_tests
+  PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" LABELS restart TIMEOUT 300
+  DISCOVERY_TIMEOUT 60)
