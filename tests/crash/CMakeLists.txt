@@ -1,7 +1,8 @@
 # Crash safety of the output files (issue 17): kill_outputs.py runs heavy-output.deck through the
 # executable, kills it with SIGKILL at random moments while it writes, and checks that every file
 # left under a visible name is complete (history.csv, the .pvd and the .vtp files it lists, the PNGs),
-# with VTK's readers and, when pvbatch works (as probed by tests/paraview), with ParaView itself.
+# with VTK's readers and, when pvbatch works (as probed by tests/paraview), with ParaView itself, and
+# that the newest checkpoint restarts and continues history.csv.
 # Needs Debian's python3 with vtkmodules (python3-vtk9, which libvtk9-dev brings).
 find_program(ADAPTSPH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(crash_python_ok OFF)

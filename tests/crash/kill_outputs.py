@@ -8,6 +8,8 @@
 #   - every file under a visible name (.vtp, .png, .csv) is complete and readable: the .vtp files are
 #     well-formed XML and VTK's reader gets the point count and arrays their header states, the PNGs
 #     end with their IEND chunk and VTK's reader decodes them; temporaries are hidden (.NAME.tmp);
+#   - the newest checkpoint (.h5, one every step) restarts: `adaptsph run --restart` exits 0 and
+#     history.csv goes on from the checkpoint's step (then the directory is put back as killed);
 #   - with --pvbatch, ParaView opens every .pvd as a user would (open_in_paraview.py: PVDReader,
 #     UpdatePipeline at every time step).
 # Before the kills, a sub-test truncates files of a finished output on purpose and requires these
@@ -178,13 +180,46 @@ def check_directory(out):
     return problems, summary
 
 
-def newest_checkpoint_restarts(exe, deck, out):
-    """The third check of issue 17, for when the run writes checkpoints; not called yet. Problems,
-    as check_directory() gives them: none when the newest checkpoint a killed run left in `out`
-    restarts, that is `adaptsph run` from it exits 0 and its history continues from the
-    checkpoint's time. To use it: add the checkpoint output to heavy-output.deck, write the body,
-    and call it in main() where the comment after check_directory() says."""
-    raise NotImplementedError("the run writes no checkpoint yet")
+def newest_checkpoint_restarts(exe, deck, out, every=1):
+    """The third check of issue 17. Problems, as check_directory() gives them (none when the newest
+    checkpoint a killed run left in `out` restarts, that is `adaptsph run --restart` from it exits 0
+    and history.csv keeps the killed run's rows up to the checkpoint's step and goes on from there,
+    one row a step), and a note of what was done. The restart runs in `out` itself (a restart keeps
+    its checkpoint's output directory), and `out` is then put back as the kill left it, for pvbatch.
+    `every`: the deck's steps between checkpoints; a run killed before its first one has none."""
+    rows = (out / "history.csv").read_text().split("\n")[:-1] if (out / "history.csv").exists() else []
+    checkpoints = sorted(p for p in out.glob("checkpoint-*.h5"))  # the names hold the step in 9 digits
+    if not checkpoints:
+        # The first is written after step `every`'s outputs; the kill may land in it, or in the next step.
+        if len(rows) - 2 <= every + 1:
+            return [], "no checkpoint yet"
+        return ["checkpoint: none, after %d steps" % (len(rows) - 2)], ""
+    name = checkpoints[-1].name
+    step = int(checkpoints[-1].stem.rsplit("-", 1)[1])
+    end = step + 3  # three steps of 1 ms
+    as_killed = out.parent / (out.name + "-as-killed")
+    shutil.rmtree(as_killed, ignore_errors=True)
+    shutil.copytree(out, as_killed)
+    try:
+        cmd = [exe, "run", deck, "Problem/output_directory=%s" % out, "Problem/end_time=%d ms" % end,
+               "--restart", str(out)]
+        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+        if r.returncode != 0:
+            return ["%s: the restart exited %d: %s" % (name, r.returncode, r.stdout.strip().splitlines()[-3:])], ""
+        if ("Restarted" not in r.stdout or "from %s at step %d," % (out / name, step) not in r.stdout):
+            return ["%s: the restart's log does not say it continued from it" % name], ""
+        problems = ["history.csv: " + p for p in check_csv(out / "history.csv")[0]]
+        after = (out / "history.csv").read_text().split("\n")[:-1]
+        # The header, steps 0..step as the killed run wrote them, then step + 1 .. end.
+        if after[:step + 2] != rows[:step + 2]:
+            problems.append("history.csv's rows up to step %d are not the killed run's" % step)
+        steps = [int(line.split(",")[1]) for line in after[step + 2:]]
+        if steps != list(range(step + 1, end + 1)):
+            problems.append("history.csv after the restart has steps %s, not %d..%d" % (steps, step + 1, end))
+        return ["restart from %s: %s" % (name, p) for p in problems], "restarted from step %d to %d" % (step, end)
+    finally:
+        shutil.rmtree(out)
+        as_killed.rename(out)
 
 
 def open_in_paraview(args, pvds):
@@ -276,9 +311,9 @@ def main():
         if proc.returncode != -signal.SIGKILL:
             failures.append("kill-%d: the run ended (exit %s) before it was killed" % (k, proc.returncode))
         problems, summary = check_directory(out)
-        # When the run writes checkpoints, the third check goes here:
-        #   problems += newest_checkpoint_restarts(args.exe, args.deck, out)
-        print("kill %d after %.3f s: %s%s" % (k, delay, summary, "" if problems else ": ok"), flush=True)
+        restart_problems, restarted = newest_checkpoint_restarts(args.exe, args.deck, out)
+        problems += restart_problems
+        print("kill %d after %.3f s: %s; %s%s" % (k, delay, summary, restarted, "" if problems else ": ok"), flush=True)
         for p in problems:
             print("  FAIL", p)
             failures.append("kill-%d/%s" % (k, p))
