@@ -12,6 +12,7 @@ target_compile_definitions(restart_tests PRIVATE
   ADAPTSPH_EXE="$<TARGET_FILE:adaptsph>")
 add_dependencies(restart_tests adaptsph adaptsph_geometry adaptsph_conditions adaptsph_integrators
   adaptsph_output adaptsph_solid adaptsph_kernels adaptsph_adaptivity adaptsph_contact)
-gtest_discover_tests(restart_tests
+# Named restart.<suite>.<test> in CTest, so that `ctest -R restart` selects them all.
+gtest_discover_tests(restart_tests TEST_PREFIX "restart."
   PROPERTIES ENVIRONMENT "${ADAPTSPH_TEST_ENV}" LABELS restart TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
