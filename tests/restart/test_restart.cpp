@@ -60,7 +60,8 @@ class Scratch {
   Scratch() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     root_ = fs::temp_directory_path() /
-            ("adaptsph-test-" + std::to_string(::getpid()) + "-restart-" + info->test_suite_name() + "-" + info->name());
+            ("adaptsph-test-" + std::to_string(::getpid()) + "-restart-" + info->test_suite_name() + "-" +
+             info->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -79,13 +80,17 @@ struct RunResult {
   std::string log;
 };
 
+// The build tree's module index and no user modules, as for every test (ADAPTSPH_TEST_ENV).
+const std::string kTestEnv =
+    "ADAPTSPH_MODULE_PATH= ADAPTSPH_CACHE_DIR=" + shell_quote(ADAPTSPH_TEST_CACHE_DIR) + " ";
+
 /// `adaptsph run DECK Problem/output_directory=OUT ARGS` with OMP_NUM_THREADS=threads and `env`
 /// (NAME=value ...).
 RunResult adaptsph(const std::string& deck, const fs::path& out, const std::string& args, int threads = 1,
                    const std::string& env = "") {
-  const std::string cmd = env + " OMP_NUM_THREADS=" + std::to_string(threads) + " " + shell_quote(ADAPTSPH_EXE) + " run " +
-                          shell_quote(deck) + " Problem/output_directory=" + shell_quote(out.string()) + " " + args +
-                          " 2>&1";
+  const std::string cmd = kTestEnv + env + " OMP_NUM_THREADS=" + std::to_string(threads) + " " +
+                          shell_quote(ADAPTSPH_EXE) + " run " + shell_quote(deck) +
+                          " Problem/output_directory=" + shell_quote(out.string()) + " " + args + " 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
   ShellResult sh = run_shell(cmd);
   std::printf("[ run      ] %s %s: %.1f s\n", fs::path(deck).filename().c_str(), args.c_str(),
@@ -346,7 +351,8 @@ TEST(SafeRestart, FirstRunAfterABuild) {
   Scratch dir;
   const fs::path out = dir / "out", cache = dir / "cache";
   fs::create_directories(cache);
-  const std::string deck = kDecks + "verification/tension-plastic.deck", env = "ADAPTSPH_CACHE_DIR=" + shell_quote(cache.string());
+  const std::string deck = kDecks + "verification/tension-plastic.deck";
+  const std::string env = "ADAPTSPH_CACHE_DIR=" + shell_quote(cache.string());
   const std::string args = kOutputs + " dx=2mm Outputs/history/every=10 Problem/max_steps=";
   RunResult first = adaptsph(deck, out, args + "100", 1, env);
   ASSERT_EQ(first.status, 0) << first.log;
@@ -381,7 +387,8 @@ class BadCheckpoint : public ::testing::Test {
   }
 
   // The restart exits 1 with a message holding each of `words`, and nothing in `out` changed.
-  RunResult expect_refused(const fs::path& checkpoint, const std::vector<std::string>& words, const std::string& extra = "") {
+  RunResult expect_refused(const fs::path& checkpoint, const std::vector<std::string>& words,
+                           const std::string& extra = "") {
     const auto before = snapshot(out_);
     EXPECT_TRUE(before.count("history.csv") && before.count("zz.pvd"));
     RunResult r = adaptsph(deck_, out_, args_ + " " + extra + " --restart " + shell_quote(checkpoint.string()));
@@ -469,7 +476,7 @@ TEST(Signal, SigtermStopsWithACheckpointThatContinues) {
   RunResult reference = adaptsph(deck, whole, args);
   ASSERT_EQ(reference.status, 0) << reference.log;
 
-  const std::string cmd = "exec " + shell_quote(ADAPTSPH_EXE) + " run " + shell_quote(deck) +
+  const std::string cmd = kTestEnv + "exec " + shell_quote(ADAPTSPH_EXE) + " run " + shell_quote(deck) +
                           " Problem/output_directory=" + shell_quote(stopped.string()) + " " + args + " > " +
                           shell_quote(log.string()) + " 2>&1";
   const pid_t pid = ::fork();
