@@ -56,13 +56,18 @@ class CheckpointOutput : public Module {
                 << written_.back() << ")\n";
   }
 
+  // The files by name: a run restarted in another output directory (--force) removes its own
+  // old checkpoints, not those of the directory it was copied from.
   void save_state(StateWriter& w, const Simulation&) const override {
-    w.write("files", written_);
+    std::vector<std::string> names;
+    for (const auto& f : written_) names.push_back(fs::path(f).filename().string());
+    w.write("files", names);
     w.write("last_step", static_cast<std::int64_t>(last_step_));
     schedule_.save(w);
   }
   void restore_state(const StateReader& r, Simulation&) override {
-    written_ = r.texts("files");
+    written_.clear();
+    for (const auto& f : r.texts("files")) written_.push_back((dir_ / fs::path(f).filename()).string());
     last_step_ = r.integer("last_step");
     schedule_.restore(r);
   }
