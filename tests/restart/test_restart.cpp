@@ -161,8 +161,8 @@ std::map<std::string, std::string> datasets(const fs::path& file) {
 }
 
 // The datasets of two checkpoints that differ, or are in one only, leaving out what names the run
-// rather than its state: the deck text and settings (the output directory, max_steps) and the
-// checkpoint output's list of its files (paths in the output directory).
+// rather than its state: the deck text and settings (the output directory, max_steps), and the
+// checkpoint output's list of the files it wrote (the interrupted run wrote one more).
 std::vector<std::string> checkpoint_differences(const fs::path& a, const fs::path& b) {
   static const std::set<std::string> kRunNames = {"deck", "settings/names", "settings/values",
                                                   "modules/Outputs/ck/files"};
@@ -360,6 +360,29 @@ TEST(SafeRestart, FirstRunAfterABuild) {
   RunResult rest = adaptsph(deck, out, args + "200 --restart " + shell_quote(out.string()), 1, env);
   EXPECT_EQ(rest.status, 0) << rest.log;
   EXPECT_NE(rest.log.find("Finished: 200 steps"), std::string::npos) << rest.log;
+}
+
+// A copy of a run's directory continued elsewhere (the output directory is a setting only --force
+// changes): the checkpoints the restart lets go are its own, the original's stay.
+TEST(SafeRestart, ForcedIntoAnotherDirectoryLeavesTheOriginalsCheckpoints) {
+  Scratch dir;
+  const fs::path original = dir / "original", copy = dir / "copy";
+  const std::string deck = kDecks + "verification/tension-plastic.deck";
+  const std::string args = kOutputs + " Outputs/ck/every=100 dx=2mm Problem/max_steps=";
+  RunResult first = adaptsph(deck, original, args + "200");
+  ASSERT_EQ(first.status, 0) << first.log;
+  fs::copy(original, copy, fs::copy_options::recursive);
+  const auto before = snapshot(original);
+  RunResult refused = adaptsph(deck, copy, args + "400 --restart " + shell_quote(copy.string()));
+  EXPECT_EQ(refused.status, 1) << refused.log;
+  EXPECT_NE(refused.log.find("'Problem/output_directory' was " + original.string()), std::string::npos)
+      << refused.log;
+  RunResult rest = adaptsph(deck, copy, args + "400 --force --restart " + shell_quote(copy.string()));
+  ASSERT_EQ(rest.status, 0) << rest.log;
+  EXPECT_TRUE(snapshot(original) == before) << "the original directory changed";
+  EXPECT_FALSE(fs::exists(copy / checkpoint_name(200)));  // keep = 2: 300 and 400 remain
+  EXPECT_TRUE(fs::exists(copy / checkpoint_name(300)));
+  EXPECT_TRUE(fs::exists(copy / checkpoint_name(400)));
 }
 
 // --- 3. Bad checkpoints --------------------------------------------------------------------------
