@@ -216,12 +216,6 @@ void add_block(std::map<std::string, std::string>& out, const Params& p, const D
   }
 }
 
-std::string join_lines(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += l + '\n';
-  return out;
-}
-
 }  // namespace
 
 std::map<std::string, std::string> plan_settings(const Plan& plan) {
@@ -350,8 +344,12 @@ void StateImage::capture(const Plan& plan, const Simulation& sim, const RunCount
     MemoryWriter w = group("particles/retired");
     std::vector<std::int64_t> ids, origins, children;
     std::vector<double> h;
-    for (const auto& [id, r] : p.retired) {
-      ids.push_back(id);
+    // By id: the map's own order depends on its history, and a restarted run's checkpoint should
+    // be the same file as an uninterrupted run's.
+    for (const auto& [id, r] : p.retired) ids.push_back(id);
+    std::sort(ids.begin(), ids.end());
+    for (const auto id : ids) {
+      const Particles::Retired& r = p.retired.at(id);
       origins.push_back(r.origin);
       children.push_back(r.children);
       h.push_back(r.h);
