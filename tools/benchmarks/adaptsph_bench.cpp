@@ -10,7 +10,7 @@
 //   - peak memory, getrusage(RUSAGE_SELF).ru_maxrss. With --scene all each scene runs in a child
 //     process of its own, so each peak belongs to one scene.
 //
-//   adaptsph-bench [--scene 2d|3d|all] [--steps N] [--threads N] [--repeat N] [--deck FILE]
+//   adaptsph-bench [--scene 2d|3d|all] [--steps N] [--threads N] [--repeat N] [--deck FILE] [--baseline BENCH]
 //                  [--output DIR] [Block/sub/key=value ...]
 #include "bench_decks.hpp"
 
@@ -63,6 +63,9 @@ options:
   --output DIR        keep each run's output (timing.csv) in DIR/<scene> (default: a temporary
                       directory, removed afterwards)
   --module-path DIR   extra module directory or library
+  --baseline BENCH    another build's adaptsph-bench: run it and this one in turn, one run each
+                      per repeat (interleaved, so both see the same machine load), and print
+                      both medians and their ratio, this build over the baseline
   -h, --help          this text
 
 Overrides change the scene as in 'adaptsph run', e.g. Geometry/block/spacing=0.2mm.
@@ -76,6 +79,7 @@ struct Options {
   int repeat = 3;
   std::string output;
   std::string summary_file;  // internal: a child appends its result line here
+  std::string baseline;      // another build's adaptsph-bench to compare with
   std::vector<std::string> module_paths;
   std::vector<std::string> overrides;
 };
@@ -123,6 +127,8 @@ Options parse(int argc, char** argv) {
       o.module_paths.push_back(value());
     } else if (name == "--summary-file") {
       o.summary_file = value();
+    } else if (name == "--baseline") {
+      o.baseline = value();
     } else if (a.rfind("-", 0) == 0) {
       usage_error("unknown option '" + a + "'");
     } else {
@@ -427,12 +433,107 @@ int bench_all(int argc, char** argv) {
   return status_all;
 }
 
+// Runs `exe` once with `args`, its result line appended to `summary`; false if it failed.
+bool run_child(const std::string& exe, std::vector<std::string> args, const fs::path& summary) {
+  args.insert(args.begin(), exe);
+  args.push_back("--summary-file");
+  args.push_back(summary.string());
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::cout << std::flush;
+  pid_t pid = 0;
+  if (int e = posix_spawn(&pid, exe.c_str(), nullptr, nullptr, cargs.data(), environ)) {
+    std::cerr << "adaptsph-bench: cannot start " << exe << ": " << std::strerror(e) << '\n';
+    return false;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// --baseline: this build and another, one run of each per repeat, in turn, per scene; the ratio of
+// their medians is what a change did, measured on the same machine at the same time.
+int bench_against_baseline(int argc, char** argv, const Options& o) {
+  std::error_code ec;
+  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+  if (!fs::exists(o.baseline)) usage_error("--baseline: no file '" + o.baseline + "'");
+  // The children get the arguments without --baseline and --repeat (each runs once) and --scene.
+  std::vector<std::string> common;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const std::string name = a.substr(0, a.find('='));
+    const bool has_value = a.find('=') == std::string::npos;
+    if (name == "--baseline" || name == "--repeat" || name == "--scene") {
+      if (has_value) ++i;
+      continue;
+    }
+    common.push_back(a);
+  }
+  common.push_back("--repeat");
+  common.push_back("1");
+  const std::vector<std::string> scenes =
+      !o.deck_file.empty() ? std::vector<std::string>{"deck"}
+                           : o.scene == "all" ? std::vector<std::string>{"2d", "3d"} : std::vector<std::string>{o.scene};
+  const fs::path tmp = fs::temp_directory_path() / ("adaptsph-bench-baseline-" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  std::ostringstream table;
+  table << "this build (" << self << ") against the baseline (" << o.baseline << "), medians of " << o.repeat
+        << " interleaved runs:\n  " << std::left << std::setw(7) << "scene" << std::right << std::setw(20)
+        << "this, particle-st/s" << std::setw(20) << "baseline" << std::setw(10) << "ratio" << std::setw(16)
+        << "ms/step this" << std::setw(14) << "baseline" << '\n';
+  int status = 0;
+  for (const auto& scene : scenes) {
+    std::vector<double> rate[2], wall[2];
+    for (int r = 0; r < o.repeat; ++r)
+      for (int k = 0; k < 2; ++k) {
+        // The order alternates, so neither build always runs first after the other's warm-up.
+        const int which = (r + k) % 2;
+        const fs::path summary = tmp / (which == 0 ? "this" : "baseline");
+        std::vector<std::string> args = common;
+        if (scene != "deck") {
+          args.push_back("--scene");
+          args.push_back(scene);
+        }
+        if (!run_child(which == 0 ? self : o.baseline, args, summary)) status = 2;
+      }
+    for (int which = 0; which < 2; ++which) {
+      std::ifstream in(tmp / (which == 0 ? "this" : "baseline"));
+      std::string name;
+      std::size_t n;
+      int threads;
+      double rt, per_core, peak, w, pair, per_cpu;
+      while (in >> name >> n >> threads >> rt >> per_core >> peak >> w >> pair >> per_cpu) {
+        rate[which].push_back(rt);
+        wall[which].push_back(w);
+      }
+      fs::remove(tmp / (which == 0 ? "this" : "baseline"), ec);
+    }
+    const double a = median_of(rate[0]), b = median_of(rate[1]);
+    table << "  " << std::left << std::setw(7) << scene << std::right << std::setw(20) << sci(a) << std::setw(20)
+          << sci(b) << std::setw(10) << std::fixed << std::setprecision(3) << (b > 0 ? a / b : 0.0) << std::setw(16)
+          << std::setprecision(2) << 1e3 * median_of(wall[0]) << std::setw(14) << 1e3 * median_of(wall[1])
+          << std::defaultfloat << '\n';
+  }
+  fs::remove_all(tmp, ec);
+  std::cout << '\n' << table.str();
+  if (status) std::cerr << "adaptsph-bench: a run failed; its medians leave it out\n";
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o = parse(argc, argv);
   if (o.threads > 0) omp_set_num_threads(o.threads);
   try {
+    if (!o.baseline.empty()) return bench_against_baseline(argc, argv, o);
     if (o.scene == "all" && o.deck_file.empty()) return bench_all(argc, argv);
     return bench_scene(o, o.scene);
   } catch (const InputError& e) {
