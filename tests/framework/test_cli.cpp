@@ -127,6 +127,28 @@ TEST(Cli, BadOverrideIsAnInputError) {
   EXPECT_NE(r.output.find("did you mean 'particles'"), std::string::npos) << r.output;
 }
 
+// With a checkpoint output, a run that goes unstable also leaves the state before the failing
+// step (output/hdf5_checkpoint before_failure): a checkpoint of the last good step, from which a
+// restart reaches the same failure at the same step.
+TEST(Cli, UnstableRunLeavesTheStateBeforeTheFailingStep) {
+  fs::path out = temp_dir("unstable-checkpoint");
+  const std::string args = " Problem/output_directory=" + out.string() +
+                           " \"Conditions/throw/velocity=1e307, 0\" Integrator/dt=1e3s Problem/end_time=1e5s"
+                           " Outputs/ck/type=hdf5_checkpoint";
+  Result r = sh("run " + kSimpleDeck + args);
+  EXPECT_EQ(r.status, 2) << r.output;
+  const fs::path checkpoint = out / "ck-000000000.h5";  // step 0 is the last good one
+  EXPECT_NE(r.output.find("The state before the failing step: " + checkpoint.string()), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(checkpoint)) << r.output;
+  Result again = sh("run " + kSimpleDeck + args + " --restart " + out.string());
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("Restarted 'thrown-block' from " + checkpoint.string() + " at step 0"), std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find("step 1, t = 1000 s: particle id 0 has a non-finite position"), std::string::npos)
+      << again.output;
+  fs::remove_all(out);
+}
+
 TEST(Cli, UnstableRunStopsWithDiagnosisAndKeepsOutput) {
   fs::path out = temp_dir("unstable");
   // A velocity near the largest double overflows the position within a few steps.
