@@ -127,6 +127,21 @@ TEST(Cli, BadOverrideIsAnInputError) {
   EXPECT_NE(r.output.find("did you mean 'particles'"), std::string::npos) << r.output;
 }
 
+// An override that sets a type adds the module block, and the blocks it sits in: the benchmark
+// scene has no [Outputs] at all.
+TEST(Cli, AnOverrideThatSetsATypeAddsTheBlock) {
+  const std::string deck = std::string(ADAPTSPH_SOURCE_DIR) + "/tools/benchmarks/block-2d.deck";
+  Result added = sh("check " + deck + " Geometry/block/spacing=1mm Outputs/h/type=history Outputs/h/every=10");
+  EXPECT_EQ(added.status, 0) << added.output;
+  // Another key first is still an error: the block is not there yet.
+  Result early = sh("check " + deck + " Outputs/h/every=10 Outputs/h/type=history");
+  EXPECT_EQ(early.status, 1) << early.output;
+  EXPECT_NE(early.output.find("the deck has no block [Outputs]"), std::string::npos) << early.output;
+  Result misspelt = sh("check " + deck + " Outptus/h/type=history");
+  EXPECT_EQ(misspelt.status, 1) << misspelt.output;
+  EXPECT_NE(misspelt.output.find("Outptus"), std::string::npos) << misspelt.output;
+}
+
 // With a checkpoint output, a run that goes unstable also leaves the state before the failing
 // step (output/hdf5_checkpoint before_failure): a checkpoint of the last good step, from which a
 // restart reaches the same failure at the same step.

@@ -432,7 +432,7 @@ void apply_located_overrides(Deck& deck, const std::vector<DeckOverride>& overri
       if (adds_module_block) {
         DeckBlock added;
         added.name = seg;
-        added.path = block->path + "/" + seg;
+        added.path = block->path.empty() ? seg : block->path + "/" + seg;
         added.location = part(seg_start, seg.size());
         block->children.push_back(std::move(added));
         next = &block->children.back();

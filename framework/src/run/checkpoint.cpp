@@ -255,40 +255,48 @@ struct StateImage::Data {
 
 namespace {
 
+// Writes into a group of a StateImage. The run captures the same state every step, so an entry
+// already there under the same name is overwritten in place: its storage is reused, and a step
+// costs a copy of the fields, not their allocation.
 class MemoryWriter : public StateWriter {
  public:
-  explicit MemoryWriter(StateImage::Data::Group& g) : g_(g) {}
-  using StateWriter::write;
   using Entry = StateImage::Data::Entry;
+  explicit MemoryWriter(StateImage::Data::Group& g) : g_(g) {}
+  MemoryWriter(const MemoryWriter&) = delete;
+  MemoryWriter& operator=(const MemoryWriter&) = delete;
+  ~MemoryWriter() override { g_.entries.resize(next_); }  // what this capture did not write goes
+  using StateWriter::write;
+
   void write(const std::string& name, std::span<const double> values) override {
-    Entry e;
+    Entry& e = entry(name, Entry::Kind::reals);
     e.reals.assign(values.begin(), values.end());
     e.shape = {values.size()};
-    g_.entries.emplace_back(name, std::move(e));
   }
   void write(const std::string& name, std::span<const std::int64_t> values) override {
-    Entry e;
-    e.kind = Entry::Kind::integers;
+    Entry& e = entry(name, Entry::Kind::integers);
     e.integers.assign(values.begin(), values.end());
     e.shape = {values.size()};
-    g_.entries.emplace_back(name, std::move(e));
   }
-  void write(const std::string& name, const std::string& text) override {
-    Entry e;
-    e.kind = Entry::Kind::text;
-    e.text = text;
-    g_.entries.emplace_back(name, std::move(e));
-  }
+  void write(const std::string& name, const std::string& text) override { entry(name, Entry::Kind::text).text = text; }
   /// A particle field: one row per particle.
   void matrix(const std::string& name, const std::vector<double>& values, std::size_t rows, std::size_t columns) {
-    Entry e;
-    e.reals = values;
+    Entry& e = entry(name, Entry::Kind::reals);
+    e.reals.assign(values.begin(), values.end());
     e.shape = {rows, columns};
-    g_.entries.emplace_back(name, std::move(e));
   }
 
  private:
+  Entry& entry(const std::string& name, Entry::Kind kind) {
+    auto& entries = g_.entries;
+    if (next_ >= entries.size() || entries[next_].first != name || entries[next_].second.kind != kind) {
+      entries.resize(next_);
+      entries.emplace_back(name, Entry{});
+      entries.back().second.kind = kind;
+    }
+    return entries[next_++].second;
+  }
   StateImage::Data::Group& g_;
+  std::size_t next_ = 0;
 };
 
 }  // namespace
@@ -300,12 +308,16 @@ long long StateImage::step() const { return data_->step; }
 
 void StateImage::capture(const Plan& plan, const Simulation& sim, const RunCounters& counters) {
   auto& groups = data_->groups;
-  groups.clear();
-  // Groups are kept in a vector the writers point into: reserve, so that none moves.
+  // Groups are kept in a vector the writers point into: reserve, so that none moves; a group of the
+  // last capture with the same path is reused.
   groups.reserve(16 + sim.bodies.size() + plan.modules.size() + plan.framework_modules.size());
+  std::size_t next_group = 0;
   auto group = [&](const std::string& path) -> MemoryWriter {
-    groups.push_back({path, {}});
-    return MemoryWriter(groups.back());
+    if (next_group >= groups.size() || groups[next_group].path != path) {
+      groups.resize(next_group);
+      groups.push_back({path, {}});
+    }
+    return MemoryWriter(groups[next_group++]);
   };
   {
     MemoryWriter root = group("");
@@ -385,6 +397,7 @@ void StateImage::capture(const Plan& plan, const Simulation& sim, const RunCount
     MemoryWriter w = group(name);
     module->save_state(w, sim);
   }
+  groups.resize(next_group);
   data_->step = sim.step;
 }
 
