@@ -33,6 +33,7 @@ class CheckpointOutput : public Module {
     dir_ = sim.output_directory();
     if (before_failure_) sim.failure_checkpoint = dir_ / prefix_;
     schedule_.restart();
+    schedule_.wrote(0.0);  // the first one an interval in, not at the first step
     last_wall_ = std::chrono::steady_clock::now();
   }
 
