@@ -389,52 +389,9 @@ int bench_scene(const Options& o, const std::string& scene_name) {
   return 0;
 }
 
-// --scene all: one child process per scene, so each scene's peak memory is its own.
-int bench_all(int argc, char** argv) {
-  fs::path summary = fs::temp_directory_path() / ("adaptsph-bench-summary-" + std::to_string(getpid()));
-  fs::remove(summary);
-  int status_all = 0;
-  for (const char* scene : {"2d", "3d"}) {
-    std::vector<std::string> args = {"/proc/self/exe"};
-    for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
-    args.push_back("--scene");
-    args.push_back(scene);
-    args.push_back("--summary-file");
-    args.push_back(summary.string());
-    std::vector<char*> cargs;
-    for (auto& a : args) cargs.push_back(a.data());
-    cargs.push_back(nullptr);
-    std::cout << std::flush;
-    pid_t pid = 0;
-    if (int e = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, cargs.data(), environ)) {
-      std::cerr << "adaptsph-bench: cannot start a child process: " << std::strerror(e) << '\n';
-      return 3;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) status_all = WIFEXITED(status) ? WEXITSTATUS(status) : 3;
-  }
-  std::ifstream in(summary);
-  std::string name;
-  std::size_t n;
-  int threads;
-  double rate, per_core, peak, wall, pair, per_cpu;
-  std::cout << "summary (medians)\n  " << std::left << std::setw(7) << "scene" << std::right << std::setw(10)
-            << "particles" << std::setw(9) << "threads" << std::setw(18) << "particle-steps/s" << std::setw(11)
-            << "per core" << std::setw(13) << "per CPU-s" << std::setw(11) << "ms/step" << std::setw(18) << "wall/pair loops" << std::setw(14)
-            << "peak (MiB)" << '\n';
-  while (in >> name >> n >> threads >> rate >> per_core >> peak >> wall >> pair >> per_cpu)
-    std::cout << "  " << std::left << std::setw(7) << name << std::right << std::setw(10) << n << std::setw(9) << threads
-              << std::setw(18) << sci(rate) << std::setw(11) << sci(per_core) << std::setw(13) << sci(per_cpu)
-              << std::setw(11) << std::fixed
-              << std::setprecision(2) << 1e3 * wall << std::setw(18) << std::setprecision(3) << wall / pair
-              << std::setw(14) << std::setprecision(1) << peak << std::defaultfloat << '\n';
-  fs::remove(summary);
-  return status_all;
-}
-
-// Runs `exe` once with `args`, its result line appended to `summary`; false if it failed.
-bool run_child(const std::string& exe, std::vector<std::string> args, const fs::path& summary) {
+// Runs `exe` once with `args`, its result line appended to `summary` (--summary-file); its exit
+// status, 3 if it could not start or did not exit.
+int run_child(const std::string& exe, std::vector<std::string> args, const fs::path& summary) {
   args.insert(args.begin(), exe);
   args.push_back("--summary-file");
   args.push_back(summary.string());
@@ -445,17 +402,60 @@ bool run_child(const std::string& exe, std::vector<std::string> args, const fs::
   pid_t pid = 0;
   if (int e = posix_spawn(&pid, exe.c_str(), nullptr, nullptr, cargs.data(), environ)) {
     std::cerr << "adaptsph-bench: cannot start " << exe << ": " << std::strerror(e) << '\n';
-    return false;
+    return 3;
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
 }
+
+// One result line of --summary-file.
+struct SummaryRow {
+  std::string scene;
+  std::size_t particles = 0;
+  int threads = 0;
+  double rate = 0, per_core = 0, peak = 0, wall = 0, pair = 0, per_cpu = 0;
+};
+
+std::vector<SummaryRow> read_summary(const fs::path& path) {
+  std::vector<SummaryRow> rows;
+  std::ifstream in(path);
+  SummaryRow r;
+  while (in >> r.scene >> r.particles >> r.threads >> r.rate >> r.per_core >> r.peak >> r.wall >> r.pair >> r.per_cpu)
+    rows.push_back(r);
+  return rows;
+}
+
 
 double median_of(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// --scene all: one child process per scene, so each scene's peak memory is its own.
+int bench_all(int argc, char** argv) {
+  fs::path summary = fs::temp_directory_path() / ("adaptsph-bench-summary-" + std::to_string(getpid()));
+  fs::remove(summary);
+  int status_all = 0;
+  for (const char* scene : {"2d", "3d"}) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    args.push_back("--scene");
+    args.push_back(scene);
+    if (int status = run_child("/proc/self/exe", args, summary)) status_all = status;
+  }
+  std::cout << "summary (medians)\n  " << std::left << std::setw(7) << "scene" << std::right << std::setw(10)
+            << "particles" << std::setw(9) << "threads" << std::setw(18) << "particle-steps/s" << std::setw(11)
+            << "per core" << std::setw(13) << "per CPU-s" << std::setw(11) << "ms/step" << std::setw(18) << "wall/pair loops" << std::setw(14)
+            << "peak (MiB)" << '\n';
+  for (const SummaryRow& r : read_summary(summary))
+    std::cout << "  " << std::left << std::setw(7) << r.scene << std::right << std::setw(10) << r.particles << std::setw(9)
+              << r.threads << std::setw(18) << sci(r.rate) << std::setw(11) << sci(r.per_core) << std::setw(13)
+              << sci(r.per_cpu) << std::setw(11) << std::fixed << std::setprecision(2) << 1e3 * r.wall << std::setw(18)
+              << std::setprecision(3) << r.wall / r.pair << std::setw(14) << std::setprecision(1) << r.peak
+              << std::defaultfloat << '\n';
+  fs::remove(summary);
+  return status_all;
 }
 
 // --baseline: this build and another, one run of each per repeat, in turn, per scene; the ratio of
@@ -501,19 +501,15 @@ int bench_against_baseline(int argc, char** argv, const Options& o) {
           args.push_back("--scene");
           args.push_back(scene);
         }
-        if (!run_child(which == 0 ? self : o.baseline, args, summary)) status = 2;
+        if (run_child(which == 0 ? self : o.baseline, args, summary)) status = 2;
       }
     for (int which = 0; which < 2; ++which) {
-      std::ifstream in(tmp / (which == 0 ? "this" : "baseline"));
-      std::string name;
-      std::size_t n;
-      int threads;
-      double rt, per_core, peak, w, pair, per_cpu;
-      while (in >> name >> n >> threads >> rt >> per_core >> peak >> w >> pair >> per_cpu) {
-        rate[which].push_back(rt);
-        wall[which].push_back(w);
+      const fs::path summary = tmp / (which == 0 ? "this" : "baseline");
+      for (const SummaryRow& row : read_summary(summary)) {
+        rate[which].push_back(row.rate);
+        wall[which].push_back(row.wall);
       }
-      fs::remove(tmp / (which == 0 ? "this" : "baseline"), ec);
+      fs::remove(summary, ec);
     }
     const double a = median_of(rate[0]), b = median_of(rate[1]);
     table << "  " << std::left << std::setw(7) << scene << std::right << std::setw(20) << sci(a) << std::setw(20)
