@@ -4,6 +4,7 @@
 // The run writes the file after the step's outputs, so what it holds continues them exactly.
 #include "output_schedule.hpp"
 
+#include <adaptsph/checkpoint.hpp>
 #include <adaptsph/plugin.hpp>
 #include <adaptsph/simulation.hpp>
 #include <adaptsph/state.hpp>
@@ -77,9 +78,7 @@ class CheckpointOutput : public Module {
 
  private:
   void request(Simulation& sim) {
-    char name[64];
-    std::snprintf(name, sizeof name, "-%09lld.h5", sim.step);
-    const fs::path path = dir_ / (prefix_ + name);
+    const fs::path path = checkpoint_path(dir_ / prefix_, sim.step);
     // The oldest go first, so that `keep` remain once this one is written.
     while (written_.size() >= keep_) {
       std::error_code ec;

@@ -18,6 +18,10 @@ namespace adaptsph {
 class Plan;
 class Simulation;
 
+/// A checkpoint's file name: <stem>-<step, 9 digits>.h5 ("out/checkpoint-000001234.h5"), so that
+/// the names of a run's checkpoints sort by step.
+ADAPTSPH_API std::filesystem::path checkpoint_path(const std::filesystem::path& stem, long long step);
+
 /// What the run loop keeps besides the Simulation and the modules.
 struct RunCounters {
   double first_dt = 0.0;  ///< the first step's dt, against which a collapsing step is judged

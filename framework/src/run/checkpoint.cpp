@@ -29,6 +29,7 @@ class Handle {
   Handle(hid_t id, Closer close) : id_(id), close_(close) {}
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& from) noexcept : id_(from.id_), close_(from.close_) { from.id_ = -1; }
   ~Handle() {
     if (id_ >= 0) close_(id_);
   }
@@ -153,7 +154,7 @@ class Hdf5Reader : public StateReader {
     if (!has(name)) fail(name, "is missing");
     Handle set(H5Dopen2(group_, name.c_str(), H5P_DEFAULT), H5Dclose);
     if (!set.ok()) fail(name, "cannot be opened");
-    return Handle(H5Dopen2(group_, name.c_str(), H5P_DEFAULT), H5Dclose);
+    return set;
   }
   template <class T>
   void read_array(const std::string& name, hid_t memory_type, H5T_class_t cls, std::vector<T>& out) const {
@@ -217,6 +218,12 @@ void add_block(std::map<std::string, std::string>& out, const Params& p, const D
 }
 
 }  // namespace
+
+fs::path checkpoint_path(const fs::path& stem, long long step) {
+  char name[32];
+  std::snprintf(name, sizeof name, "-%09lld.h5", step);
+  return stem.string() + name;
+}
 
 std::map<std::string, std::string> plan_settings(const Plan& plan) {
   std::map<std::string, std::string> out;
@@ -486,7 +493,7 @@ void Checkpoint::restore(Plan& plan, Simulation& sim, RunCounters& counters) con
   auto group = [&](const std::string& name) {
     Handle g(H5Gopen2(file_, name.c_str(), H5P_DEFAULT), H5Gclose);
     if (!g.ok()) throw RunError("checkpoint " + path_.string() + ": no group '" + name + "' (a damaged file)");
-    return Handle(H5Gopen2(file_, name.c_str(), H5P_DEFAULT), H5Gclose);
+    return g;
   };
   Hdf5Reader root(file_, "", path_);
   if (root.integer("dimension") != sim.dimension())

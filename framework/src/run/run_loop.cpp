@@ -79,9 +79,9 @@ std::vector<std::string> check_restart(const Plan& plan, const Checkpoint& check
   for (const auto& [key, value] : now)
     if (!safe_to_change_on_restart(key) && !then.count(key))
       problems.push_back("'" + key + "' = " + value + " is new since the checkpoint's run");
-  if (checkpoint.build() != build_fingerprint())
+  if (const std::string build = build_fingerprint(); checkpoint.build() != build)
     problems.push_back("the checkpoint was written by another build of adaptsph or its modules (" + checkpoint.build() +
-                       ", this one is " + build_fingerprint() + "), which need not continue it bit for bit");
+                       ", this one is " + build + "), which need not continue it bit for bit");
   return problems;
 }
 
@@ -192,9 +192,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
     write_requested_checkpoint();
   } catch (const RunError&) {
     if (!before_step.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof name, "-%09lld.h5", before_step.step());
-      const fs::path file = sim.failure_checkpoint.string() + name;
+      const fs::path file = checkpoint_path(sim.failure_checkpoint, before_step.step());
       try {
         before_step.write(file, plan_settings(plan), options.deck_text);
         log << "The state before the failing step: " << file.string() << " (restart from it with --restart)"
