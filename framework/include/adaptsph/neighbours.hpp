@@ -65,6 +65,11 @@ class ADAPTSPH_API NeighbourList {
   std::span<const std::uint32_t> of(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
+  /// The candidates j > i of particle i (the tail of of(i)): each pair once, for loops that
+  /// evaluate a pair and add it to both particles.
+  std::span<const std::uint32_t> upper(std::size_t i) const {
+    return {indices_.data() + upper_[i], indices_.data() + offsets_[i + 1]};
+  }
   std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t pair_count() const { return indices_.size(); }
   std::uint64_t builds() const { return builds_; }
@@ -80,6 +85,7 @@ class ADAPTSPH_API NeighbourList {
   Settings settings_;
   std::vector<std::size_t> offsets_;    ///< CSR: neighbours of i are indices_[offsets_[i] .. offsets_[i+1])
   std::vector<std::uint32_t> indices_;
+  std::vector<std::size_t> upper_;      ///< where the candidates j > i begin in indices_
   // State at the last build, to decide when the next is due.
   std::vector<double> built_position_, built_h_;
   std::vector<std::int64_t> built_ids_;

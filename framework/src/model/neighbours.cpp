@@ -186,6 +186,8 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
   const std::int64_t ni = static_cast<std::int64_t>(n);
   // own[k]: found by k's scan; given[k]: written into k's list by longer scans (atomic counters).
   std::vector<std::uint32_t> own(n), given(n, 0);
+  // Only a particle scanning farther than some other can find a pair that the other's scan misses.
+  const std::int32_t shortest = n == 0 ? 0 : *std::min_element(b.range.begin(), b.range.end());
   // Each thread walks a contiguous range of binned particles, so consecutive particles mostly
   // share a cell and the stencil (a few lookups) is reused.
 #pragma omp parallel if (n >= kMinParallelLoop)
@@ -197,7 +199,7 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
       const std::int64_t range = b.range[k];
       if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
       own[k] = static_cast<std::uint32_t>(count_candidates<D>(b, stencil, kk, g));
-      if (range > 1)
+      if (range > shortest)
         reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
 #pragma omp atomic
           ++given[m];
@@ -222,7 +224,7 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
       std::uint32_t* begin = out;
       candidates<D>(b, stencil, kk, g, [&](std::uint32_t j) { *out++ = j; });
       std::sort(begin, out);
-      if (range > 1)
+      if (range > shortest)
         reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
           std::uint32_t slot;
 #pragma omp atomic capture
@@ -354,31 +356,41 @@ void build_list(const double* x, const double* h, std::size_t n, const Reach& g,
   }
 }
 
-/// The cell side (the header's Build paragraph). A scan of more than one cell either side costs
-/// about three times as much per cell (it also gives pairs away, in both passes), hence the weight.
-/// The floor R / 8 (at most 17 cells per axis) keeps tiny or zero h from making cells much finer
-/// than the particle spacing.
-double choose_cell_size(const double* h, std::size_t n, int d, double support, double skin, double radius,
-                        double h_min, double h_max) {
-  if (h_min == h_max) return radius;  // one h for all: nothing to choose
+/// The cell side (the header's Build paragraph): of R, R / 2 and the reach of the 90th-percentile
+/// particle (at least R / 8, so that tiny or zero h do not make cells much finer than the particle
+/// spacing), the one whose scans cover the least volume, sum_i w_i (2 k_i + 1)^d c^d. A scan
+/// farther than the shortest costs about three times as much per cell (it also gives pairs away,
+/// in both passes), hence the weight w_i = 3 for those, 1 for the others.
+double choose_cell_size(const double* h, std::size_t n, int d, double support, double skin, double radius) {
   std::vector<double> sorted(h, h + n);
   const std::size_t q = n * 9 / 10;  // the 90th percentile
   std::nth_element(sorted.begin(), sorted.begin() + q, sorted.end());
-  const double c = std::max(support * sorted[q] + skin, radius / 8.0);
-  if (!(c < radius)) return radius;
-  const Reach g{support, skin, c};
+  const double percentile = std::max(support * sorted[q] + skin, radius / 8.0);
   const std::int64_t ni = static_cast<std::int64_t>(n);
-  std::uint64_t cells = 0;  // an integer, so that the choice is the same on any thread count
+  auto volume = [&](double c) {
+    const Reach g{support, skin, c};
+    std::int64_t shortest = std::numeric_limits<std::int64_t>::max();
+#pragma omp parallel for reduction(min : shortest) if (n >= kMinParallelLoop)
+    for (std::int64_t i = 0; i < ni; ++i) shortest = std::min(shortest, g.range(h[i]));
+    std::uint64_t cells = 0;  // an integer, so that the choice is the same on any thread count
 #pragma omp parallel for reduction(+ : cells) if (n >= kMinParallelLoop)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    const std::int64_t k = g.range(h[i]);
-    const auto w = static_cast<std::uint64_t>(2 * k + 1);
-    cells += (k > 1 ? 3 : 1) * (d == 2 ? w * w : w * w * w);
+    for (std::int64_t i = 0; i < ni; ++i) {
+      const std::int64_t k = g.range(h[i]);
+      const auto w = static_cast<std::uint64_t>(2 * k + 1);
+      cells += (k > shortest ? 3 : 1) * (d == 2 ? w * w : w * w * w);
+    }
+    const double ratio = c / radius;
+    return static_cast<double>(cells) * (d == 2 ? ratio * ratio : ratio * ratio * ratio);
+  };
+  double best = radius, least = volume(radius);
+  for (double c : {0.5 * radius, percentile}) {
+    const double v = c < radius ? volume(c) : least;
+    if (v < least) {
+      least = v;
+      best = c;
+    }
   }
-  const double ratio = c / radius;
-  const double small = static_cast<double>(cells) * (d == 2 ? ratio * ratio : ratio * ratio * ratio);
-  const double large = static_cast<double>(n) * (d == 2 ? 9.0 : 27.0);
-  return small < large ? c : radius;
+  return best;
 }
 
 }  // namespace
@@ -396,7 +408,7 @@ void NeighbourList::build(const Particles& particles) {
   const std::vector<double>& x = particles.field("position").data;
   const std::vector<double>& h = particles.field("h").data;
 
-  double h_max = 0.0, h_min = std::numeric_limits<double>::infinity();
+  double h_max = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < d; ++a)
       if (!std::isfinite(x[i * d + a]))
@@ -407,7 +419,6 @@ void NeighbourList::build(const Particles& particles) {
       throw RunError("neighbour search: " + describe(particles.id[i]) + " has smoothing length " +
                                std::to_string(h[i]) + " (it must be finite and not negative)");
     h_max = std::max(h_max, h[i]);
-    h_min = std::min(h_min, h[i]);
   }
 
   skin_length_ = skin * support * h_max;
@@ -420,9 +431,17 @@ void NeighbourList::build(const Particles& particles) {
     indices_.clear();
     cell_size_ = built_radius_;
   } else {
-    cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_, h_min, h_max);
+    cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_);
     const Reach g{support, skin_length_, cell_size_};
     with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, offsets_, indices_); });
+  }
+
+  upper_.resize(n);
+  const std::int64_t ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    const auto row = of(static_cast<std::size_t>(i));
+    upper_[i] = offsets_[i] + static_cast<std::size_t>(std::upper_bound(row.begin(), row.end(), std::uint32_t(i)) - row.begin());
   }
 
   built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));

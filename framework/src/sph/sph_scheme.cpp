@@ -1,5 +1,7 @@
 #include "sph_scheme.hpp"
 
+#include "pair_sums.hpp"
+
 #include <adaptsph/state.hpp>
 
 #include <adaptsph/dimension.hpp>
@@ -181,12 +183,12 @@ class Continuity : public Module {
     volume_.resize(n);  // V_j = m_j / rho_j once per particle, not once per pair
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
-#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
-    for (std::size_t i = 0; i < n; ++i) {
-      double drho = 0.0;
-      double L[D * D] = {};
-      Eigen::Matrix<double, D, D> M = Eigen::Matrix<double, D, D>::Zero();  // sum V_j (x_j - x_i) (x) grad W
-      for (std::uint32_t j : nl.of(i)) {
+    // Each pair once: drho, L and M of both particles from the same dx, dv and kernel gradient
+    // (for j, dx and dv change sign together). Record: drho, L (D x D), M (upper triangle).
+    constexpr int kL = 1, kM = 1 + D * D, kWidth = 1 + D * D + D * (D + 1) / 2;
+    sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
+      double own[kWidth] = {};
+      for (std::uint32_t j : nl.upper(i)) {
         double dx[D], r2 = 0.0;
         for (int a = 0; a < D; ++a) {
           dx[a] = x[i * D + a] - x[j * D + a];
@@ -194,16 +196,43 @@ class Continuity : public Module {
         }
         const double F = kernel.gradient_over_r(std::sqrt(r2), 0.5 * (h[i] + h[j]));
         if (F == 0.0) continue;
-        const double vol = volume_[j];
+        double* other = target(j);
+        double dv[D], s = 0.0;
         for (int a = 0; a < D; ++a) {
-          const double dv = v[j * D + a] - v[i * D + a];
-          drho -= m[j] * dv * F * dx[a];  // m_j (v_i - v_j) . grad_i W, eq. 4
+          dv[a] = v[j * D + a] - v[i * D + a];
+          s += dv[a] * dx[a];
+        }
+        s *= F;
+        own[0] -= m[j] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4
+        other[0] -= m[i] * s;
+        const double vol_j = volume_[j], vol_i = volume_[i];
+        for (int a = 0; a < D; ++a) {
+          const double dvF = dv[a] * F;
           for (int b = 0; b < D; ++b) {
-            L[a * D + b] += vol * dv * F * dx[b];
-            M(a, b) -= vol * dx[a] * F * dx[b];
+            own[kL + a * D + b] += vol_j * dvF * dx[b];
+            other[kL + a * D + b] += vol_i * dvF * dx[b];
           }
         }
+        for (int a = 0, k = kM; a < D; ++a)
+          for (int b = a; b < D; ++b, ++k) {
+            const double q = dx[a] * F * dx[b];  // sum V_j (x_j - x_i) (x) grad W
+            own[k] -= vol_j * q;
+            other[k] -= vol_i * q;
+          }
       }
+      double* mine = target(i);
+      for (int k = 0; k < kWidth; ++k) mine[k] += own[k];
+    }, [](double* into, const double* from) {
+      for (int k = 0; k < kWidth; ++k) into[k] += from[k];
+    });
+#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* record = sums_.record(i);
+      const double drho = record[0];
+      const double* L = record + kL;
+      Eigen::Matrix<double, D, D> M;
+      for (int a = 0, k = kM; a < D; ++a)
+        for (int b = a; b < D; ++b, ++k) M(a, b) = M(b, a) = record[k];
       rate[i] = drho;
       Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> Li(grad + i * D * D);
       Li = Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(L);
@@ -227,6 +256,7 @@ class Continuity : public Module {
   std::vector<MaterialGroups> materials_;
   bool correct_, share_;
   std::vector<double> volume_;
+  PairSums sums_;
   FieldReader<Vector> x_, v_;
   FieldReader<Scalar> m_, h_;
   FieldWriter<Scalar> rho_, rate_;
@@ -376,13 +406,14 @@ class Momentum : public Module {
       }
     }
 
-#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
-    for (std::size_t i = 0; i < n; ++i) {
-      double ai[D] = {};
-      // The heat the viscous pair forces make: each pair's dissipated work, half to each particle,
-      // so that kinetic + internal energy is kept (Monaghan 1992, eq. 4.3).
-      double heating = 0.0, mu_max = 0.0;
-      for (std::uint32_t j : nl.of(i)) {
+    // Each pair once, added to both particles: the pair force is antisymmetric (dx changes sign,
+    // the bracket of eq. 3 does not), the heating and the largest |mu| symmetric. Record:
+    // acceleration (D), heating, max |mu|.
+    constexpr int kHeat = D, kMu = D + 1, kWidth = D + 2;
+    sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
+      double own[kWidth] = {};
+      const double* sigma_i = sigma_.data() + i * D * D;
+      for (std::uint32_t j : nl.upper(i)) {
         double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
         for (int a = 0; a < D; ++a) {
           dx[a] = x[i * D + a] - x[j * D + a];
@@ -394,13 +425,19 @@ class Momentum : public Module {
         const double hij = 0.5 * (h[i] + h[j]);
         const double F = kernel.gradient_over_r(r, hij);
         if (F == 0.0) continue;
-        // Monaghan artificial viscosity, only for approaching pairs.
+        double* other = target(j);
+        // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
+        // forces make is the pair's dissipated work, half to each particle, so that kinetic +
+        // internal energy is kept (Monaghan 1992, eq. 4.3).
         double visc = 0.0;
         if ((alpha_ > 0 || beta_ > 0) && vdotx < 0) {
           const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
-          mu_max = std::max(mu_max, -mu);
+          own[kMu] = std::max(own[kMu], -mu);
+          other[kMu] = std::max(other[kMu], -mu);
           visc = (-alpha_ * 0.5 * (c[i] + c[j]) * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
-          heating += 0.5 * m[j] * visc * F * vdotx;
+          const double heat = 0.5 * visc * F * vdotx;
+          own[kHeat] += m[j] * heat;
+          other[kHeat] += m[i] * heat;
         }
         double fn = 0.0;
         if (eps_ > 0) {
@@ -411,28 +448,43 @@ class Momentum : public Module {
           // Viscosity mu = zeta rho c h on e_ij = (v_j - v_i) - (L_i + L_j)/2 (x_j - x_i), the part of the pair's
           // velocity difference that no linear field explains: the zero-energy modes, which L cannot see.
           const double mu = hourglass_ * 0.5 * (rho[i] + rho[j]) * 0.5 * (c[i] + c[j]) * hij;
+          const double scale = 2.0 * mu / (rho[i] * rho[j]) * F;
           for (int a = 0; a < D; ++a) {
             double e = -dv[a];
             for (int b = 0; b < D; ++b) e += 0.5 * (L[i * D * D + a * D + b] + L[j * D * D + a * D + b]) * dx[b];
-            const double f = 2.0 * mu * m[j] / (rho[i] * rho[j]) * e * F;
-            ai[a] -= f;
-            heating += 0.5 * f * dv[a];
+            const double g = scale * e;
+            own[a] -= m[j] * g;
+            other[a] += m[i] * g;
+            own[kHeat] += 0.5 * m[j] * g * dv[a];
+            other[kHeat] += 0.5 * m[i] * g * dv[a];
           }
         }
+        const double* sigma_j = sigma_.data() + j * D * D;
         for (int a = 0; a < D; ++a) {
           double t = 0.0;
           for (int b = 0; b < D; ++b) {
-            double T = sigma_[i * D * D + a * D + b] + sigma_[j * D * D + a * D + b];  // eq. 3
+            double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
             if (eps_ > 0) T += fn * (artificial_[i * D * D + a * D + b] + artificial_[j * D * D + a * D + b]);
             if (a == b) T -= visc;
             t += T * dx[b];
           }
-          ai[a] += m[j] * t * F;
+          own[a] += m[j] * t * F;
+          other[a] -= m[i] * t * F;
         }
       }
-      for (int a = 0; a < D; ++a) acc[i * D + a] += ai[a];
-      energy[i] += dt * heating;
-      if (beta_ > 0) mu_max_[i] = mu_max;
+      double* mine = target(i);
+      for (int a = 0; a <= kHeat; ++a) mine[a] += own[a];
+      mine[kMu] = std::max(mine[kMu], own[kMu]);
+    }, [](double* into, const double* from) {
+      for (int a = 0; a <= kHeat; ++a) into[a] += from[a];
+      into[kMu] = std::max(into[kMu], from[kMu]);
+    });
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* record = sums_.record(i);
+      for (int a = 0; a < D; ++a) acc[i * D + a] += record[a];
+      energy[i] += dt * record[kHeat];
+      if (beta_ > 0) mu_max_[i] = record[kMu];
     }
   }
 
@@ -444,6 +496,7 @@ class Momentum : public Module {
   bool correct_, deviatoric_;
   std::vector<double> sigma_, artificial_, spacing_;
   std::vector<double> mu_max_;
+  PairSums sums_;
   std::uint64_t mu_revision_ = 0;  ///< Particles::revision() of mu_max_
   FieldReader<Vector> x_, v_;
   FieldReader<Scalar> m_, h_, rho_, pressure_, sound_speed_;
