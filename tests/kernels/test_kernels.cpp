@@ -273,6 +273,23 @@ TEST_P(KernelTest, CompactSupport) {
   }
 }
 
+// The pair loops' form from r^2 is the same gradient (to a few ulp: it multiplies by 1/h where the
+// other divides by h) and 0 on and past the support.
+TEST_P(KernelTest, GradientFromTheSquaredDistance) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double h : {1e-3, 0.5, 1.0, 3.7}) {
+    const double edge = R() * h;
+    for (double r : {edge, std::nextafter(edge, inf), 1.5 * edge, inf})
+      EXPECT_EQ(table().gradient_over_r_squared(r * r, h), 0.0) << label() << ", r = " << r << ", h = " << h;
+    const double scale = std::abs(table().gradient_over_r(0.0, h));
+    for (int i = 0; i <= 10000; ++i) {
+      const double r = i < 10000 ? edge * i / 10000.0 : std::nextafter(edge, 0.0);
+      EXPECT_NEAR(table().gradient_over_r_squared(r * r, h), table().gradient_over_r(r, h), 1e-13 * scale)
+          << label() << ", r = " << r << ", h = " << h;
+    }
+  }
+}
+
 // Table against analytic at 100003 radii not aligned with the table nodes, up to the cut:
 //   |W_table - W| <= 1e-6 W(0),  |dW/dr_table - dW/dr| <= 1e-6 max |dW/dr|,
 //   |g_table - g| <= 1e-6 |g(0)| for g = (dW/dr)/r, and g(0) = sigma w''(0) to 1e-9 relative.

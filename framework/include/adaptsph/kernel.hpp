@@ -3,6 +3,7 @@
 // from that shape once, so no virtual call is made per particle pair.
 #include <adaptsph/module.hpp>
 
+#include <cmath>
 #include <vector>
 
 namespace adaptsph {
@@ -35,6 +36,16 @@ class ADAPTSPH_API Kernel {
   double gradient_over_r(double r, double h) const {
     double q = r / h;
     return q >= support_ ? 0.0 : sigma_ / (power(h) * h * h) * lookup(g_, q);
+  }
+  /// The same from r^2, for pair loops: a pair beyond the support costs a multiplication, one
+  /// inside it one square root and one division. (Rounding may put q a hair past the support
+  /// for r just inside it; the table's last entries cover that.)
+  double gradient_over_r_squared(double r2, double h) const {
+    const double reach = support_ * h;
+    if (!(r2 < reach * reach)) return 0.0;
+    const double inverse = 1.0 / h, q = std::sqrt(r2) * inverse;
+    const double inverse2 = inverse * inverse;
+    return sigma_ * (dimension_ == 2 ? inverse2 * inverse2 : inverse2 * inverse2 * inverse) * lookup(g_, q);
   }
 
  private:

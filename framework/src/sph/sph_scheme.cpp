@@ -194,7 +194,7 @@ class Continuity : public Module {
           dx[a] = x[i * D + a] - x[j * D + a];
           r2 += dx[a] * dx[a];
         }
-        const double F = kernel.gradient_over_r(std::sqrt(r2), 0.5 * (h[i] + h[j]));
+        const double F = kernel.gradient_over_r_squared(r2, 0.5 * (h[i] + h[j]));
         if (F == 0.0) continue;
         double* other = target(j);
         double dv[D], s = 0.0;
@@ -421,9 +421,8 @@ class Momentum : public Module {
           r2 += dx[a] * dx[a];
           vdotx += dv[a] * dx[a];
         }
-        const double r = std::sqrt(r2);
         const double hij = 0.5 * (h[i] + h[j]);
-        const double F = kernel.gradient_over_r(r, hij);
+        const double F = kernel.gradient_over_r_squared(r2, hij);
         if (F == 0.0) continue;
         double* other = target(j);
         // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
@@ -441,7 +440,7 @@ class Momentum : public Module {
         }
         double fn = 0.0;
         if (eps_ > 0) {
-          const double f = kernel.value(r, hij) / kernel.value(0.5 * (spacing_[i] + spacing_[j]), hij);
+          const double f = kernel.value(std::sqrt(r2), hij) / kernel.value(0.5 * (spacing_[i] + spacing_[j]), hij);
           fn = n_ == 4.0 ? (f * f) * (f * f) : std::pow(f, n_);
         }
         if (hourglass_ > 0) {
