@@ -4,6 +4,7 @@
 #include <adaptsph/module.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace adaptsph {
@@ -41,11 +42,31 @@ class ADAPTSPH_API Kernel {
   /// inside it one square root and one division. (Rounding may put q a hair past the support
   /// for r just inside it; the table's last entries cover that.)
   double gradient_over_r_squared(double r2, double h) const {
-    const double reach = support_ * h;
-    if (!(r2 < reach * reach)) return 0.0;
-    const double inverse = 1.0 / h, q = std::sqrt(r2) * inverse;
-    const double inverse2 = inverse * inverse;
-    return sigma_ * (dimension_ == 2 ? inverse2 * inverse2 : inverse2 * inverse2 * inverse) * lookup(g_, q);
+    return dimension_ == 2 ? pair_gradient<2>()(r2, h) : pair_gradient<3>()(r2, h);
+  }
+
+  /// gradient_over_r_squared with the table's numbers held by value: a pair loop keeps them in
+  /// registers (through a Kernel&, every store to a double could have changed them, so the
+  /// compiler reloads them after each).
+  template <int D>
+  struct PairGradient {
+    const double* table;
+    double support, sigma, inverse_step;
+    double operator()(double r2, double h) const {
+      const double reach = support * h;
+      if (!(r2 < reach * reach)) return 0.0;
+      const double inverse = 1.0 / h, q = std::sqrt(r2) * inverse;
+      const double inverse2 = inverse * inverse;
+      const double s = q * inverse_step;
+      const auto k = static_cast<std::size_t>(s);
+      const double f = s - static_cast<double>(k);
+      const double g = table[k] + f * (table[k + 1] - table[k]);
+      return sigma * (D == 2 ? inverse2 * inverse2 : inverse2 * inverse2 * inverse) * g;
+    }
+  };
+  template <int D>
+  PairGradient<D> pair_gradient() const {
+    return {g_.data(), support_, sigma_, inverse_step_};
   }
 
  private:

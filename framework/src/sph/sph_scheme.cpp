@@ -186,38 +186,46 @@ class Continuity : public Module {
     // Each pair once: drho, L and M of both particles from the same dx, dv and kernel gradient
     // (for j, dx and dv change sign together). Record: drho, L (D x D), M (upper triangle).
     constexpr int kL = 1, kM = 1 + D * D, kWidth = 1 + D * D + D * (D + 1) / 2;
+    const auto gradient = kernel.pair_gradient<D>();
+    const double* vol = volume_.data();
     sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
       double own[kWidth] = {};
+      // Particle i's numbers in locals: the stores below go through double*, which could alias them.
+      double xi[D], vi[D];
+      for (int a = 0; a < D; ++a) {
+        xi[a] = x[i * D + a];
+        vi[a] = v[i * D + a];
+      }
+      const double mi = m[i], vol_i = vol[i], hi = h[i];
       for (std::uint32_t j : nl.upper(i)) {
         double dx[D], r2 = 0.0;
         for (int a = 0; a < D; ++a) {
-          dx[a] = x[i * D + a] - x[j * D + a];
+          dx[a] = xi[a] - x[j * D + a];
           r2 += dx[a] * dx[a];
         }
-        const double F = kernel.gradient_over_r_squared(r2, 0.5 * (h[i] + h[j]));
+        const double F = gradient(r2, 0.5 * (hi + h[j]));
         if (F == 0.0) continue;
         double* other = target(j);
         double dv[D], s = 0.0;
         for (int a = 0; a < D; ++a) {
-          dv[a] = v[j * D + a] - v[i * D + a];
+          dv[a] = v[j * D + a] - vi[a];
           s += dv[a] * dx[a];
         }
         s *= F;
         own[0] -= m[j] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4
-        other[0] -= m[i] * s;
-        const double vol_j = volume_[j], vol_i = volume_[i];
-        for (int a = 0; a < D; ++a) {
-          const double dvF = dv[a] * F;
+        other[0] -= mi * s;
+        const double wj = vol[j] * F, wi = vol_i * F;
+        for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) {
-            own[kL + a * D + b] += vol_j * dvF * dx[b];
-            other[kL + a * D + b] += vol_i * dvF * dx[b];
+            const double p = dv[a] * dx[b];
+            own[kL + a * D + b] += wj * p;
+            other[kL + a * D + b] += wi * p;
           }
-        }
         for (int a = 0, k = kM; a < D; ++a)
           for (int b = a; b < D; ++b, ++k) {
-            const double q = dx[a] * F * dx[b];  // sum V_j (x_j - x_i) (x) grad W
-            own[k] -= vol_j * q;
-            other[k] -= vol_i * q;
+            const double q = dx[a] * dx[b];  // sum V_j (x_j - x_i) (x) grad W
+            own[k] -= wj * q;
+            other[k] -= wi * q;
           }
       }
       double* mine = target(i);
@@ -410,65 +418,81 @@ class Momentum : public Module {
     // the bracket of eq. 3 does not), the heating and the largest |mu| symmetric. Record:
     // acceleration (D), heating, max |mu|.
     constexpr int kHeat = D, kMu = D + 1, kWidth = D + 2;
+    const auto gradient = kernel.pair_gradient<D>();
+    const double* sigma = sigma_.data();
+    const double alpha = alpha_, beta = beta_;
+    const bool viscous = alpha > 0 || beta > 0;
+    const double eps = eps_, exponent = n_, hourglass = hourglass_;
+    const double* artificial = artificial_.data();
+    const double* spacing = spacing_.data();
     sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
       double own[kWidth] = {};
-      const double* sigma_i = sigma_.data() + i * D * D;
+      // Particle i's numbers in locals: the stores below go through double*, which could alias them.
+      double xi[D], vi[D], sigma_i[D * D];
+      for (int a = 0; a < D; ++a) {
+        xi[a] = x[i * D + a];
+        vi[a] = v[i * D + a];
+      }
+      for (int k = 0; k < D * D; ++k) sigma_i[k] = sigma[i * D * D + k];
+      const double mi = m[i], hi = h[i], ci = c[i], rhoi = rho[i];
+      const double* Li = L + i * D * D;
       for (std::uint32_t j : nl.upper(i)) {
         double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
         for (int a = 0; a < D; ++a) {
-          dx[a] = x[i * D + a] - x[j * D + a];
-          dv[a] = v[i * D + a] - v[j * D + a];
+          dx[a] = xi[a] - x[j * D + a];
+          dv[a] = vi[a] - v[j * D + a];
           r2 += dx[a] * dx[a];
           vdotx += dv[a] * dx[a];
         }
-        const double hij = 0.5 * (h[i] + h[j]);
-        const double F = kernel.gradient_over_r_squared(r2, hij);
+        const double hij = 0.5 * (hi + h[j]);
+        const double F = gradient(r2, hij);
         if (F == 0.0) continue;
         double* other = target(j);
         // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
         // forces make is the pair's dissipated work, half to each particle, so that kinetic +
         // internal energy is kept (Monaghan 1992, eq. 4.3).
         double visc = 0.0;
-        if ((alpha_ > 0 || beta_ > 0) && vdotx < 0) {
+        if (viscous && vdotx < 0) {
           const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
           own[kMu] = std::max(own[kMu], -mu);
           other[kMu] = std::max(other[kMu], -mu);
-          visc = (-alpha_ * 0.5 * (c[i] + c[j]) * mu + beta_ * mu * mu) / (0.5 * (rho[i] + rho[j]));
+          visc = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
           const double heat = 0.5 * visc * F * vdotx;
           own[kHeat] += m[j] * heat;
-          other[kHeat] += m[i] * heat;
+          other[kHeat] += mi * heat;
         }
         double fn = 0.0;
-        if (eps_ > 0) {
-          const double f = kernel.value(std::sqrt(r2), hij) / kernel.value(0.5 * (spacing_[i] + spacing_[j]), hij);
-          fn = n_ == 4.0 ? (f * f) * (f * f) : std::pow(f, n_);
+        if (eps > 0) {
+          const double f = kernel.value(std::sqrt(r2), hij) / kernel.value(0.5 * (spacing[i] + spacing[j]), hij);
+          fn = exponent == 4.0 ? (f * f) * (f * f) : std::pow(f, exponent);
         }
-        if (hourglass_ > 0) {
+        if (hourglass > 0) {
           // Viscosity mu = zeta rho c h on e_ij = (v_j - v_i) - (L_i + L_j)/2 (x_j - x_i), the part of the pair's
           // velocity difference that no linear field explains: the zero-energy modes, which L cannot see.
-          const double mu = hourglass_ * 0.5 * (rho[i] + rho[j]) * 0.5 * (c[i] + c[j]) * hij;
-          const double scale = 2.0 * mu / (rho[i] * rho[j]) * F;
+          const double mu = hourglass * 0.5 * (rhoi + rho[j]) * 0.5 * (ci + c[j]) * hij;
+          const double scale = 2.0 * mu / (rhoi * rho[j]) * F;
           for (int a = 0; a < D; ++a) {
             double e = -dv[a];
-            for (int b = 0; b < D; ++b) e += 0.5 * (L[i * D * D + a * D + b] + L[j * D * D + a * D + b]) * dx[b];
+            for (int b = 0; b < D; ++b) e += 0.5 * (Li[a * D + b] + L[j * D * D + a * D + b]) * dx[b];
             const double g = scale * e;
             own[a] -= m[j] * g;
-            other[a] += m[i] * g;
+            other[a] += mi * g;
             own[kHeat] += 0.5 * m[j] * g * dv[a];
-            other[kHeat] += 0.5 * m[i] * g * dv[a];
+            other[kHeat] += 0.5 * mi * g * dv[a];
           }
         }
-        const double* sigma_j = sigma_.data() + j * D * D;
+        const double* sigma_j = sigma + j * D * D;
+        const double mjF = m[j] * F, miF = mi * F;
         for (int a = 0; a < D; ++a) {
           double t = 0.0;
           for (int b = 0; b < D; ++b) {
             double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
-            if (eps_ > 0) T += fn * (artificial_[i * D * D + a * D + b] + artificial_[j * D * D + a * D + b]);
+            if (eps > 0) T += fn * (artificial[i * D * D + a * D + b] + artificial[j * D * D + a * D + b]);
             if (a == b) T -= visc;
             t += T * dx[b];
           }
-          own[a] += m[j] * t * F;
-          other[a] -= m[i] * t * F;
+          own[a] += mjF * t;
+          other[a] -= miF * t;
         }
       }
       double* mine = target(i);
