@@ -8,10 +8,11 @@
 // scans k_i = ceil(r_i / c) cells either side of its own per axis, c the cell side. A pair is
 // found by the scan of the particle with the larger reach; when only that scan finds it, that
 // particle also writes itself into the other's list, so j is listed for i iff i is for j.
-// c is R (k_i = 1 for all: 3^d cells each) unless the reach of the 90th-percentile particle
-// (at least R / 8) scans a smaller volume, sum_i w_i (2 k_i + 1)^d c^d with w_i = 3 for k_i > 1
-// (those scans also give pairs away), so that a few large (merged) particles do not make every
-// particle scan 2^d times the volume, while a smooth spread of h keeps c = R.
+// c is the one of R, R / 2 and the reach of the 90th-percentile particle (at least R / 8) whose
+// scans cover the least volume, sum_i w_i (2 k_i + 1)^d c^d with w_i = 3 for the k_i above the
+// smallest (those scans also give pairs away): one h for all gives R / 2 (5^d cells of (R/2)^d,
+// 58 % of the volume of 3^d cells of R^d in 3D), and a few large (merged) particles do not make
+// every particle scan 2^d times the volume.
 // Particles are binned by sorting on their integer cell coordinates: a counting sort over a dense
 // grid when the occupied bounding box holds at most about 2n cells, otherwise a sort of the
 // occupied cells only (with binary search to find a neighbouring cell), so memory stays O(n)
@@ -19,8 +20,10 @@
 // The pair (i, j) is listed, in both directions, when
 //     |x_i - x_j|^2 < (support * max(h_i, h_j) + s)^2          (positions and h at the build),
 // which holds for every true pair |x_i - x_j| < support * max(h_i, h_j) and only for pairs closer
-// than R. The query runs in two OpenMP passes (count, then fill), each particle's neighbours are
-// sorted by index, so the list does not depend on the number of threads (nor on c).
+// than R. The query is one OpenMP pass: each particle's scan writes its candidates straight into
+// a page of a pool (room for its whole stencil is taken, what it fills is kept), then sorts them
+// by index; rows given entries by longer scans are written anew, merged with them. So the list
+// does not depend on the number of threads (nor on c).
 //
 // Rebuild criterion (update). The list is rebuilt when
 //   - it was never built, or the particle set changed: a different count or different ids
@@ -46,6 +49,18 @@ namespace adaptsph {
 
 class ADAPTSPH_API NeighbourList {
  public:
+  /// Where a particle's candidates are: entries offset .. offset + size of a page, the ones
+  /// greater than its own index from offset + upper on.
+  struct Row {
+    std::uint32_t page = 0, offset = 0, size = 0, upper = 0;
+  };
+  /// The rows, each contiguous in one page of a pool kept from build to build (so that a build
+  /// writes each row once, with no counting pass and no allocation once the pool is large enough).
+  struct Rows {
+    std::vector<Row> row;
+    std::vector<std::vector<std::uint32_t>> pages;
+  };
+
   struct Settings {
     double support = 2.0;  ///< kernel support in units of h
     double skin = 0.1;     ///< extra search radius, as a fraction of the largest support radius
@@ -63,15 +78,17 @@ class ADAPTSPH_API NeighbourList {
 
   /// Candidate neighbours of particle i, sorted by index.
   std::span<const std::uint32_t> of(std::size_t i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    const Row& r = rows_.row[i];
+    return {rows_.pages[r.page].data() + r.offset, r.size};
   }
   /// The candidates j > i of particle i (the tail of of(i)): each pair once, for loops that
   /// evaluate a pair and add it to both particles.
   std::span<const std::uint32_t> upper(std::size_t i) const {
-    return {indices_.data() + upper_[i], indices_.data() + offsets_[i + 1]};
+    const Row& r = rows_.row[i];
+    return {rows_.pages[r.page].data() + r.offset + r.upper, r.size - r.upper};
   }
-  std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t pair_count() const { return indices_.size(); }
+  std::size_t particle_count() const { return rows_.row.size(); }
+  std::size_t pair_count() const { return pairs_; }
   std::uint64_t builds() const { return builds_; }
   const Settings& settings() const { return settings_; }
   /// Bound on listed distances at the last build: support * h_max + skin_length().
@@ -83,9 +100,8 @@ class ADAPTSPH_API NeighbourList {
 
  private:
   Settings settings_;
-  std::vector<std::size_t> offsets_;    ///< CSR: neighbours of i are indices_[offsets_[i] .. offsets_[i+1])
-  std::vector<std::uint32_t> indices_;
-  std::vector<std::size_t> upper_;      ///< where the candidates j > i begin in indices_
+  Rows rows_;
+  std::size_t pairs_ = 0;
   // State at the last build, to decide when the next is due.
   std::vector<double> built_position_, built_h_;
   std::vector<std::int64_t> built_ids_;

@@ -21,6 +21,9 @@ namespace {
 /// adds candidates that the distance test then rejects.
 constexpr std::int64_t kMaxCell = std::int64_t(1) << 62;
 
+/// Entries per page of candidates (1 MiB); a row longer than that gets a page of its own size.
+constexpr std::size_t kNeighbourPage = std::size_t(1) << 18;
+
 /// The particles in cell order (cells sorted lexicographically by (z, y, x)), index-ordered
 /// within a cell; positions and h copied in that order for locality.
 template <int D>
@@ -172,75 +175,95 @@ inline void reverse_candidates(const Binned<D>& b, const Stencil<D>& stencil, st
       if (m != k && !within<D>(b, k, m, b.range[m]) && close<D>(b, k, m, g)) give(m);
 }
 
-/// The two passes: count the candidates of every particle, then fill the CSR arrays.
+/// One thread's place in the page pool: rows are written one after another into the page it
+/// holds; a row that might not fit takes the next page of the pool (or a new one).
+struct PageCursor {
+  std::vector<std::vector<std::uint32_t>>& pool;
+  std::size_t& next;  ///< the pool's first page not yet handed out (shared by the threads)
+  std::uint32_t page = 0, used = 0;
+  std::uint32_t* data = nullptr;
+  std::size_t capacity = 0;
+
+  /// Room for a row of up to `count` entries.
+  std::uint32_t* room(std::size_t count) {
+    if (data != nullptr && used + count <= capacity) return data + used;
+#pragma omp critical(adaptsph_neighbour_pages)
+    {
+      if (next == pool.size()) pool.emplace_back();
+      std::vector<std::uint32_t>& p = pool[next];
+      if (p.size() < std::max(kNeighbourPage, count)) p.resize(std::max(kNeighbourPage, count));
+      page = static_cast<std::uint32_t>(next++);
+      data = p.data();
+      capacity = p.size();
+    }
+    used = 0;
+    return data;
+  }
+};
+
+/// One pass: each particle's candidates are found by its own scan and written straight into a
+/// page as its row (room for its whole stencil is taken, what it fills is kept), then sorted.
 ///
 /// A particle scans the cells within its own range (Reach::range), so the pair (i, j) is found by
 /// the scan of i when j lies within range_i cells of i, and by the scan of j when i lies within
 /// range_j cells of j. It is listed for i if i's scan finds it, and otherwise, when j's (longer)
-/// scan does, j writes it into i's list. Then j is in i's list iff i is in j's, and every pair
-/// closer than the larger reach is found by the scan of the particle with the larger reach.
+/// scan does, j gives it to i: after the pass, each row that was given entries is written anew,
+/// merged with them. Then j is in i's list iff i is in j's, and every pair closer than the larger
+/// reach is found by the scan of the particle with the larger reach.
 template <int D, class Grid>
 void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent, const Reach& g,
-           std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+           NeighbourList::Rows& rows) {
   const std::size_t n = b.index.size();
   const std::int64_t ni = static_cast<std::int64_t>(n);
-  // own[k]: found by k's scan; given[k]: written into k's list by longer scans (atomic counters).
-  std::vector<std::uint32_t> own(n), given(n, 0);
+  rows.row.assign(n, {});
+  std::size_t next = 0;
   // Only a particle scanning farther than some other can find a pair that the other's scan misses.
   const std::int32_t shortest = n == 0 ? 0 : *std::min_element(b.range.begin(), b.range.end());
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> given;  // (row, entry), original indices
   // Each thread walks a contiguous range of binned particles, so consecutive particles mostly
   // share a cell and the stencil (a few lookups) is reused.
 #pragma omp parallel if (n >= kMinParallelLoop)
   {
     Stencil<D> stencil;
+    PageCursor cursor{rows.pages, next};
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> gives;
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < ni; ++k) {
       const auto kk = static_cast<std::uint32_t>(k);
       const std::int64_t range = b.range[k];
       if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
-      own[k] = static_cast<std::uint32_t>(count_candidates<D>(b, stencil, kk, g));
-      if (range > shortest)
-        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
-#pragma omp atomic
-          ++given[m];
-        });
-    }
-  }
-  const bool any_given = std::any_of(given.begin(), given.end(), [](std::uint32_t c) { return c != 0; });
-  offsets.assign(n + 1, 0);
-  for (std::size_t k = 0; k < n; ++k) offsets[b.index[k] + 1] = std::size_t(own[k]) + given[k];
-  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-  indices.resize(offsets[n]);
-  std::fill(given.begin(), given.end(), 0u);  // now the number written so far
-#pragma omp parallel if (n >= kMinParallelLoop)
-  {
-    Stencil<D> stencil;
-#pragma omp for schedule(static)
-    for (std::int64_t k = 0; k < ni; ++k) {
-      const auto kk = static_cast<std::uint32_t>(k);
-      const std::int64_t range = b.range[k];
-      if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
-      std::uint32_t* out = indices.data() + offsets[b.index[k]];
-      std::uint32_t* begin = out;
+      std::size_t population = 0;
+      for (const Run run : stencil.runs) population += run.end - run.begin;
+      std::uint32_t* begin = cursor.room(population);
+      std::uint32_t* out = begin;
       candidates<D>(b, stencil, kk, g, [&](std::uint32_t j) { *out++ = j; });
       std::sort(begin, out);
+      const auto size = static_cast<std::uint32_t>(out - begin);
+      rows.row[b.index[k]] = {cursor.page, cursor.used, size, 0};
+      cursor.used += size;
       if (range > shortest)
-        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) {
-          std::uint32_t slot;
-#pragma omp atomic capture
-          slot = given[m]++;
-          indices[offsets[b.index[m]] + own[m] + slot] = b.index[k];
-        });
+        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) { gives.emplace_back(b.index[m], b.index[k]); });
     }
+#pragma omp critical(adaptsph_neighbour_given)
+    given.insert(given.end(), gives.begin(), gives.end());
   }
-  if (!any_given) return;
-  // Merge the given entries into the sorted own ones.
-#pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
-  for (std::int64_t k = 0; k < ni; ++k) {
-    if (given[k] == 0) continue;
-    std::uint32_t* begin = indices.data() + offsets[b.index[k]];
-    std::sort(begin + own[k], begin + own[k] + given[k]);
-    std::inplace_merge(begin, begin + own[k], begin + own[k] + given[k]);
+  if (!given.empty()) {
+    // Rewrite each row that was given entries, merged with them (sorted, so in any thread order).
+    std::sort(given.begin(), given.end());
+    PageCursor cursor{rows.pages, next};
+    for (std::size_t a = 0; a < given.size();) {
+      std::size_t e = a;
+      while (e < given.size() && given[e].first == given[a].first) ++e;
+      NeighbourList::Row& r = rows.row[given[a].first];
+      std::uint32_t* out = cursor.room(r.size + (e - a));
+      const std::uint32_t* own = rows.pages[r.page].data() + r.offset;
+      std::uint32_t* end = out;
+      for (std::size_t q = 0, o = 0; q < e - a || o < r.size;)
+        *end++ = (o < r.size && (q == e - a || own[o] < given[a + q].second)) ? own[o++] : given[a + q++].second;
+      r = {cursor.page, cursor.used, static_cast<std::uint32_t>(end - out), 0};
+      cursor.used += r.size;
+      a = e;
+    }
   }
 }
 
@@ -272,7 +295,7 @@ void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double*
 template <int D, class Key>
 void build_sparse(const Key& key, const double* x, const double* h, const std::vector<std::int64_t>& cell,
                   const std::array<std::int64_t, 3>& extent, const Reach& g,
-                  std::vector<std::size_t>& offsets, std::vector<std::uint32_t>& indices) {
+                  NeighbourList::Rows& rows) {
   const std::size_t n = cell.size() / D;
   std::vector<std::pair<typename Key::type, std::uint32_t>> sorted(n);
   const std::int64_t ni = static_cast<std::int64_t>(n);
@@ -296,12 +319,11 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
   sorted = {};
   Binned<D> b;
   gather<D>(b, order, x, h, cell, g);
-  query<D>(grid, b, extent, g, offsets, indices);
+  query<D>(grid, b, extent, g, rows);
 }
 
 template <int D>
-void build_list(const double* x, const double* h, std::size_t n, const Reach& g, std::vector<std::size_t>& offsets,
-                std::vector<std::uint32_t>& indices) {
+void build_list(const double* x, const double* h, std::size_t n, const Reach& g, NeighbourList::Rows& rows) {
   std::array<double, D> lo;
   lo.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i)
@@ -345,14 +367,14 @@ void build_list(const double* x, const double* h, std::size_t n, const Reach& g,
     linear = {};
     Binned<D> b;
     gather<D>(b, order, x, h, cell, g);
-    query<D>(grid, b, extent, g, offsets, indices);
+    query<D>(grid, b, extent, g, rows);
   } else if (box_cells < umax) {
     PackedKey key;
     key.ex = static_cast<std::uint64_t>(extent[0]);
     key.ey = static_cast<std::uint64_t>(extent[1]);
-    build_sparse<D>(key, x, h, cell, extent, g, offsets, indices);
+    build_sparse<D>(key, x, h, cell, extent, g, rows);
   } else {
-    build_sparse<D>(TupleKey{}, x, h, cell, extent, g, offsets, indices);
+    build_sparse<D>(TupleKey{}, x, h, cell, extent, g, rows);
   }
 }
 
@@ -425,24 +447,26 @@ void NeighbourList::build(const Particles& particles) {
   built_radius_ = support * h_max + skin_length_;
   if (!std::isfinite(built_radius_))
     throw std::runtime_error("neighbour search: the search radius overflows (h_max = " + std::to_string(h_max) + ")");
+  if (rows_.pages.empty()) rows_.pages.emplace_back();  // of() may look at page 0 of an empty row
   if (n == 0 || built_radius_ == 0.0) {
     // No particle, or none with a support (h = 0 everywhere): no pair is closer than 0.
-    offsets_.assign(n + 1, 0);
-    indices_.clear();
+    rows_.row.assign(n, {});
     cell_size_ = built_radius_;
   } else {
     cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_);
     const Reach g{support, skin_length_, cell_size_};
-    with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, offsets_, indices_); });
+    with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, rows_); });
   }
-
-  upper_.resize(n);
+  std::size_t pairs = 0;
   const std::int64_t ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for if (n >= kMinParallelLoop)
+#pragma omp parallel for reduction(+ : pairs) if (n >= kMinParallelLoop)
   for (std::int64_t i = 0; i < ni; ++i) {
-    const auto row = of(static_cast<std::size_t>(i));
-    upper_[i] = offsets_[i] + static_cast<std::size_t>(std::upper_bound(row.begin(), row.end(), std::uint32_t(i)) - row.begin());
+    Row& r = rows_.row[i];
+    const std::uint32_t* row = rows_.pages[r.page].data() + r.offset;
+    r.upper = static_cast<std::uint32_t>(std::upper_bound(row, row + r.size, std::uint32_t(i)) - row);
+    pairs += r.size;
   }
+  pairs_ = pairs;
 
   built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));
   built_h_.assign(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(n));
