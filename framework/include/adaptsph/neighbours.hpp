@@ -75,6 +75,10 @@ class ADAPTSPH_API NeighbourList {
   bool update(const Particles& particles);
   /// Rebuilds unconditionally.
   void build(const Particles& particles);
+  /// The order a build now would bin the particles in (cells by (z, y, x), index order within a
+  /// cell; order[k] is the k-th): particles stored in it are found in index order, so the build
+  /// has (almost) nothing to sort, and neighbours lie close in memory for the pair loops.
+  std::vector<std::uint32_t> cell_order(const Particles& particles) const;
 
   /// Candidate neighbours of particle i, sorted by index.
   std::span<const std::uint32_t> of(std::size_t i) const {
@@ -111,5 +115,10 @@ class ADAPTSPH_API NeighbourList {
   double skin_length_ = 0.0;
   std::uint64_t builds_ = 0;
 };
+
+/// Stores the particles in list.cell_order() unless they are already; true if it moved them.
+/// Called where the particle set has just changed (set-up, refinement, coarsening): those points
+/// are the same in a run and in its restart, so a restarted run reorders exactly as the original.
+ADAPTSPH_API bool store_in_cell_order(Particles& particles, const NeighbourList& list);
 
 }  // namespace adaptsph

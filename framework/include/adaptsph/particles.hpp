@@ -56,6 +56,9 @@ class ADAPTSPH_API Particles {
   void reserve(std::size_t n);
   /// Removes the particles whose flag is set, keeping the others in order.
   void remove(const std::vector<char>& flags);
+  /// Reorders the particles: the k-th becomes the one that was at order[k] (a permutation of
+  /// 0 .. size() - 1), all fields and identity vectors alike.
+  void permute(const std::vector<std::uint32_t>& order);
   /// The id the next appended particle gets (ids are never reused). A checkpoint keeps it; under
   /// domain decomposition each rank will draw from its own range.
   std::int64_t next_id() const { return next_id_; }

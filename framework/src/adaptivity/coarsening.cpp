@@ -388,7 +388,9 @@ class Coarsening : public Module {
     auto sets = strategy_.group(sim, eligible);
     check(p, sets, eligible);
     options_.step = sim.step;
-    publish(sim, merge_particles(p, sets, *sim.kernel(), options_));
+    const MergeReport report = merge_particles(p, sets, *sim.kernel(), options_);
+    if (report.merges > 0) store_in_cell_order(p, sim.neighbours);  // the merged next to their neighbours
+    publish(sim, report);
   }
 
  private:

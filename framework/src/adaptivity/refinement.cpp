@@ -195,6 +195,7 @@ class Refinement : public Module {
     std::vector<std::size_t> children(made);
     for (std::size_t k = 0; k < made; ++k) children[k] = p.size() - made + k;  // appended last, kept last
     kinetic_energy_change_ += kinetic_energy(p, children) - before;
+    if (made > 0) store_in_cell_order(p, sim.neighbours);  // the children next to their neighbours
     publish(sim, made);
   }
 

@@ -175,6 +175,26 @@ inline void reverse_candidates(const Binned<D>& b, const Stencil<D>& stencil, st
       if (m != k && !within<D>(b, k, m, b.range[m]) && close<D>(b, k, m, g)) give(m);
 }
 
+/// Sorts a row by index: by insertion while that is cheap (particles stored in cell order, as
+/// NeighbourList::cell_order gives, are found in index order or nearly), else by std::sort.
+inline void sort_row(std::uint32_t* begin, std::uint32_t* end) {
+  std::size_t moves = 0;
+  const std::size_t budget = 2 * static_cast<std::size_t>(end - begin) + 8;
+  for (std::uint32_t* i = begin + 1; i < end; ++i) {
+    const std::uint32_t v = *i;
+    std::uint32_t* j = i;
+    for (; j > begin && *(j - 1) > v; --j) {
+      *j = *(j - 1);
+      if (++moves > budget) {
+        *(j - 1) = v;  // the row is a permutation of itself again
+        std::sort(begin, end);
+        return;
+      }
+    }
+    *j = v;
+  }
+}
+
 /// One thread's place in the page pool: rows are written one after another into the page it
 /// holds; a row that might not fit takes the next page of the pool (or a new one).
 struct PageCursor {
@@ -237,7 +257,7 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
       std::uint32_t* begin = cursor.room(population);
       std::uint32_t* out = begin;
       candidates<D>(b, stencil, kk, g, [&](std::uint32_t j) { *out++ = j; });
-      std::sort(begin, out);
+      sort_row(begin, out);
       const auto size = static_cast<std::uint32_t>(out - begin);
       rows.row[b.index[k]] = {cursor.page, cursor.used, size, 0};
       cursor.used += size;
@@ -292,10 +312,15 @@ void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double*
   }
 }
 
+/// What build_list makes: the rows, or (order set) only the order it bins the particles in.
+struct Output {
+  NeighbourList::Rows* rows = nullptr;
+  std::vector<std::uint32_t>* order = nullptr;
+};
+
 template <int D, class Key>
 void build_sparse(const Key& key, const double* x, const double* h, const std::vector<std::int64_t>& cell,
-                  const std::array<std::int64_t, 3>& extent, const Reach& g,
-                  NeighbourList::Rows& rows) {
+                  const std::array<std::int64_t, 3>& extent, const Reach& g, const Output& out) {
   const std::size_t n = cell.size() / D;
   std::vector<std::pair<typename Key::type, std::uint32_t>> sorted(n);
   const std::int64_t ni = static_cast<std::int64_t>(n);
@@ -317,13 +342,17 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
   }
   grid.cell_start.push_back(static_cast<std::uint32_t>(n));
   sorted = {};
+  if (out.order) {
+    *out.order = std::move(order);
+    return;
+  }
   Binned<D> b;
   gather<D>(b, order, x, h, cell, g);
-  query<D>(grid, b, extent, g, rows);
+  query<D>(grid, b, extent, g, *out.rows);
 }
 
 template <int D>
-void build_list(const double* x, const double* h, std::size_t n, const Reach& g, NeighbourList::Rows& rows) {
+void build_list(const double* x, const double* h, std::size_t n, const Reach& g, const Output& out) {
   std::array<double, D> lo;
   lo.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i)
@@ -365,16 +394,20 @@ void build_list(const double* x, const double* h, std::size_t n, const Reach& g,
     for (std::size_t i = 0; i < n; ++i) order[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
     fill = {};
     linear = {};
+    if (out.order) {
+      *out.order = std::move(order);
+      return;
+    }
     Binned<D> b;
     gather<D>(b, order, x, h, cell, g);
-    query<D>(grid, b, extent, g, rows);
+    query<D>(grid, b, extent, g, *out.rows);
   } else if (box_cells < umax) {
     PackedKey key;
     key.ex = static_cast<std::uint64_t>(extent[0]);
     key.ey = static_cast<std::uint64_t>(extent[1]);
-    build_sparse<D>(key, x, h, cell, extent, g, rows);
+    build_sparse<D>(key, x, h, cell, extent, g, out);
   } else {
-    build_sparse<D>(TupleKey{}, x, h, cell, extent, g, rows);
+    build_sparse<D>(TupleKey{}, x, h, cell, extent, g, out);
   }
 }
 
@@ -417,8 +450,15 @@ double choose_cell_size(const double* h, std::size_t n, int d, double support, d
 
 }  // namespace
 
-void NeighbourList::build(const Particles& particles) {
-  const double support = settings_.support, skin = settings_.skin;
+namespace {
+
+/// The lengths of a build for these particles (the header's Build paragraph), after checking them.
+struct Lengths {
+  double skin = 0.0, radius = 0.0, cell = 0.0;
+};
+
+Lengths lengths_for(const Particles& particles, const NeighbourList::Settings& settings) {
+  const double support = settings.support, skin = settings.skin;
   if (!(support > 0.0) || !std::isfinite(support))
     throw std::invalid_argument("neighbour search: the kernel support must be positive, not " + std::to_string(support));
   if (!(skin >= 0.0) || !std::isfinite(skin))
@@ -442,20 +482,46 @@ void NeighbourList::build(const Particles& particles) {
                                std::to_string(h[i]) + " (it must be finite and not negative)");
     h_max = std::max(h_max, h[i]);
   }
-
-  skin_length_ = skin * support * h_max;
-  built_radius_ = support * h_max + skin_length_;
-  if (!std::isfinite(built_radius_))
+  Lengths l;
+  l.skin = skin * support * h_max;
+  l.radius = support * h_max + l.skin;
+  if (!std::isfinite(l.radius))
     throw std::runtime_error("neighbour search: the search radius overflows (h_max = " + std::to_string(h_max) + ")");
+  l.cell = n == 0 || l.radius == 0.0 ? l.radius : choose_cell_size(h.data(), n, d, support, l.skin, l.radius);
+  return l;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> NeighbourList::cell_order(const Particles& particles) const {
+  const Lengths l = lengths_for(particles, settings_);
+  const std::size_t n = particles.size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  if (n == 0 || l.radius == 0.0) return order;
+  const Reach g{settings_.support, l.skin, l.cell};
+  const double* x = particles.field("position").data.data();
+  const double* h = particles.field("h").data.data();
+  with_dimension(particles.dimension(), [&]<int D>() { build_list<D>(x, h, n, g, Output{nullptr, &order}); });
+  return order;
+}
+
+void NeighbourList::build(const Particles& particles) {
+  const Lengths l = lengths_for(particles, settings_);
+  const std::size_t n = particles.size();
+  const int d = particles.dimension();
+  const std::vector<double>& x = particles.field("position").data;
+  const std::vector<double>& h = particles.field("h").data;
+  skin_length_ = l.skin;
+  built_radius_ = l.radius;
+  cell_size_ = l.cell;
   if (rows_.pages.empty()) rows_.pages.emplace_back();  // of() may look at page 0 of an empty row
   if (n == 0 || built_radius_ == 0.0) {
     // No particle, or none with a support (h = 0 everywhere): no pair is closer than 0.
     rows_.row.assign(n, {});
-    cell_size_ = built_radius_;
   } else {
-    cell_size_ = choose_cell_size(h.data(), n, d, support, skin_length_, built_radius_);
-    const Reach g{support, skin_length_, cell_size_};
-    with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, rows_); });
+    const Reach g{settings_.support, skin_length_, cell_size_};
+    with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, Output{&rows_, nullptr}); });
   }
   std::size_t pairs = 0;
   const std::int64_t ni = static_cast<std::int64_t>(n);
@@ -499,6 +565,16 @@ bool NeighbourList::update(const Particles& particles) {
   if (!exceeded) return false;
   build(particles);
   return true;
+}
+
+bool store_in_cell_order(Particles& particles, const NeighbourList& list) {
+  const std::vector<std::uint32_t> order = list.cell_order(particles);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (order[k] != k) {
+      particles.permute(order);
+      return true;
+    }
+  return false;
 }
 
 }  // namespace adaptsph

@@ -1,4 +1,5 @@
 #include <adaptsph/particles.hpp>
+#include <adaptsph/parallel.hpp>
 
 #include <atomic>
 #include <stdexcept>
@@ -110,6 +111,23 @@ void Particles::reserve(std::size_t n) {
   level.reserve(n);
   group.reserve(n);
   for (auto& [name, f] : fields_) f.data.reserve(n * f.components);
+}
+
+void Particles::permute(const std::vector<std::uint32_t>& order) {
+  if (order.size() != size()) throw std::logic_error("Particles::permute: one index per particle is needed");
+  touch();
+  auto apply = [&](auto& v, std::size_t width) {
+    auto copy = v;
+    const std::int64_t n = static_cast<std::int64_t>(order.size());
+#pragma omp parallel for if (order.size() >= kMinParallelLoop)
+    for (std::int64_t k = 0; k < n; ++k)
+      for (std::size_t c = 0; c < width; ++c) v[k * width + c] = copy[order[k] * width + c];
+  };
+  apply(id, 1);
+  apply(origin, 1);
+  apply(level, 1);
+  apply(group, 1);
+  for (auto& [name, f] : fields_) apply(f.data, static_cast<std::size_t>(f.components));
 }
 
 void Particles::remove(const std::vector<char>& flags) {
