@@ -1,7 +1,8 @@
 // NeighbourList against brute force: random sets with variable h, clustered sets with empty
 // cells, particles on cell faces, one cell, zero and one particle, pairs at exactly the cutoff,
 // far-away outliers; a few particles with 2, 3 or 5 times the h of the rest (then the cells are
-// smaller than the largest reach); determinism across thread counts; the update() rebuild criterion.
+// smaller than the largest reach); determinism across thread counts; the update() rebuild criterion;
+// storing the particles in cell order.
 #include <adaptsph/neighbours.hpp>
 
 #include <gtest/gtest.h>
@@ -92,6 +93,9 @@ std::size_t check(const NeighbourList& list, const Particles& now, const Particl
         EXPECT_LT(nb[k - 1], nb[k]) << "neighbours of " << i << " not sorted (or duplicated)";
       }
       EXPECT_TRUE(listed(list, j, i)) << "pair " << i << "-" << j << " listed one way only";
+      // upper(i) is the tail of of(i) holding exactly the neighbours j > i.
+      const auto up = list.upper(i);
+      EXPECT_EQ(j > i, k >= nb.size() - up.size()) << "upper(" << i << ") and neighbour " << j;
       // Within the search radius (and the tighter per-pair bound) at the build.
       double r2 = dist2(at_build, i, j);
       EXPECT_LT(r2, radius * radius) << "pair " << i << "-" << j << " beyond the search radius";
@@ -546,4 +550,34 @@ TEST(NeighbourListUpdate, SmallMovesKeepEveryTruePair) {
     }
     EXPECT_EQ(list.builds(), 1u);
   }
+}
+
+// Stored in cell order, the particles are a permutation of themselves (every field and id moved
+// together), the list is still exact, a second call moves nothing, and a build then finds every
+// row in index order.
+TEST(CellOrder, PermutesEverythingTogetherAndKeepsTheListExact) {
+  for (int d : {2, 3}) {
+    Particles p = random_set(d, 6000, d == 2 ? 70.0 : 17.0, 0.5, 1.5, 7);
+    Particles before = p;
+    NeighbourList list;
+    const std::vector<std::uint32_t> order = list.cell_order(p);
+    std::vector<std::uint32_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k) << d << "D: not a permutation";
+    ASSERT_TRUE(store_in_cell_order(p, list));
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      ASSERT_EQ(p.id[k], before.id[order[k]]);
+      for (int a = 0; a < d; ++a) ASSERT_EQ(p.field("position").at(k)[a], before.field("position").at(order[k])[a]);
+      ASSERT_EQ(p.field("h").data[k], before.field("h").data[order[k]]);
+    }
+    EXPECT_FALSE(store_in_cell_order(p, list)) << d << "D: a second call reordered";
+    list.build(p);
+    check(list, p);
+    expect_deterministic(p);
+  }
+}
+
+TEST(CellOrder, PermuteRefusesTheWrongLength) {
+  Particles p = random_set(2, 10, 5.0, 1.0, 1.0, 1);
+  EXPECT_THROW(p.permute(std::vector<std::uint32_t>(9, 0)), std::logic_error);
 }

@@ -185,6 +185,42 @@ TEST(SpinningBody, ConservesMomentumAngularMomentumAndEnergyOver1000Steps) {
   fs::remove_all(r.out);
 }
 
+// The pair loops evaluate each pair once and add it to both particles; each thread adds what it
+// gives particles past its block of rows after the loop. So one and two threads sum in another
+// order: the runs agree to round-off, not bit for bit, and both keep momentum and angular
+// momentum. 0.2 mm spacing: 5000 particles, above the size from which loops run threaded.
+TEST(SpinningBody, OneAndTwoThreadsAgreeToRoundOff) {
+  std::vector<Table> runs;
+  for (const char* threads : {"1", "2"}) {
+    ::setenv("OMP_NUM_THREADS", threads, 1);
+    RunResult r = run_deck("spinning-body.deck", std::string("threads") + threads,
+                           "Geometry/plate/spacing=0.2mm Problem/max_steps=100");
+    ::unsetenv("OMP_NUM_THREADS");
+    ASSERT_EQ(r.status, 0) << r.log;
+    runs.push_back(read_csv(r.out / "history.csv"));
+    fs::remove_all(r.out);
+  }
+  ASSERT_EQ(runs[0].rows.size(), runs[1].rows.size());
+  const double p0 = std::hypot(runs[0].at(0, "momentum_x"), runs[0].at(0, "momentum_y"));
+  const double l0 = std::fabs(runs[0].at(0, "angular_momentum_z")), e0 = runs[0].at(0, "kinetic_energy");
+  double dp = 0, dl = 0, de = 0, drift = 0;
+  for (std::size_t i = 0; i < runs[0].rows.size(); ++i) {
+    dp = std::max(dp, std::hypot(runs[1].at(i, "momentum_x") - runs[0].at(i, "momentum_x"),
+                                 runs[1].at(i, "momentum_y") - runs[0].at(i, "momentum_y")) / p0);
+    dl = std::max(dl, std::fabs(runs[1].at(i, "angular_momentum_z") - runs[0].at(i, "angular_momentum_z")) / l0);
+    de = std::max(de, std::fabs(runs[1].at(i, "kinetic_energy") - runs[0].at(i, "kinetic_energy")) / e0);
+    drift = std::max(drift, std::hypot(runs[1].at(i, "momentum_x") - runs[1].at(0, "momentum_x"),
+                                       runs[1].at(i, "momentum_y") - runs[1].at(0, "momentum_y")) / p0);
+  }
+  std::printf("[ threads  ] 1 against 2 threads over 100 steps: momentum %.2e, angular momentum %.2e, kinetic "
+              "energy %.2e; momentum drift with 2 threads %.2e\n", dp, dl, de, drift);
+  // Round-off of sums over ~20 neighbours, grown over 100 steps: far below 1e-10.
+  EXPECT_LT(dp, 1e-10);
+  EXPECT_LT(dl, 1e-10);
+  EXPECT_LT(de, 1e-10);
+  EXPECT_LT(drift, 1e-10);
+}
+
 namespace {
 
 // The first step of the free spinning plate is limited by the CFL condition alone (no stress, so no

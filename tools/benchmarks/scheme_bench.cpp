@@ -143,8 +143,8 @@ void report(benchmark::State& state, const Scene& s) {
 /// call, as the refinement stage does. The lattice is copied back outside the timing, either with
 /// room for the children (`room`: the arrays have grown before, as they have after the first
 /// refinement of a run) or without (the arrays must grow: fresh memory, whose page faults cost
-/// much on virtual machines). `rebuild` adds the neighbour-list rebuild the changed particle set
-/// forces at the next step.
+/// much on virtual machines). `rebuild` adds what the stage does next, storing the particles in
+/// cell order, and the neighbour-list rebuild the changed particle set forces at the next step.
 void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild) {
   Scene& s = lattice(d);
   SplitPattern pattern;
@@ -165,7 +165,10 @@ void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild)
     NeighbourList nl = s.sim->neighbours;
     state.ResumeTiming();
     split_particles(p, parents, pattern, *s.sim->kernel(), nl, {});
-    if (rebuild) nl.update(p);
+    if (rebuild) {
+      store_in_cell_order(p, nl);  // as the refinement and coarsening stages do
+      nl.update(p);
+    }
     benchmark::DoNotOptimize(p.size());
   }
   report(state, s);
@@ -212,7 +215,10 @@ void BM_Coarsen10Percent(benchmark::State& state, int d, bool rebuild, bool chec
     NeighbourList nl = s.sim->neighbours;
     state.ResumeTiming();
     last = merge_particles(p, sets, *s.sim->kernel(), options);
-    if (rebuild) nl.update(p);
+    if (rebuild) {
+      store_in_cell_order(p, nl);  // as the refinement and coarsening stages do
+      nl.update(p);
+    }
     benchmark::DoNotOptimize(p.size());
   }
   report(state, s);

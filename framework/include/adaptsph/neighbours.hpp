@@ -117,8 +117,9 @@ class ADAPTSPH_API NeighbourList {
 };
 
 /// Stores the particles in list.cell_order() unless they are already; true if it moved them.
-/// Called where the particle set has just changed (set-up, refinement, coarsening): those points
-/// are the same in a run and in its restart, so a restarted run reorders exactly as the original.
+/// Called where the particle set has just changed (refinement, coarsening): those points are the
+/// same in a run and in its restart, so a restarted run reorders exactly as the original. A run
+/// that never changes its set keeps the order its geometry made (particle k is the k-th created).
 ADAPTSPH_API bool store_in_cell_order(Particles& particles, const NeighbourList& list);
 
 }  // namespace adaptsph

@@ -156,8 +156,6 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
     }
     prepare_reset();
     if (!options.restart) {
-      // A fresh run starts with its particles in cell order (a restart has the order it had).
-      store_in_cell_order(sim.particles, sim.neighbours);
       // Flushed, with what setup logged: the log of a run killed later shows that it started.
       log << "Running '" << plan.settings.name << "': " << sim.particles.size() << " particles, "
           << plan.settings.dimension << "D, to t = " << plan.settings.end_time << " s" << std::endl;
