@@ -338,8 +338,9 @@ class PlanBuilder {
     // Adaptivity keeps the neighbour list in step with the particles it adds and removes.
     if (needs_neighbours || refinement_ || coarsening_) add_framework_module(make_neighbour_search(), "framework/neighbour_search");
     if (!material_groups_.empty()) {
-      add_framework_module(make_continuity(material_groups_, *sph_), "framework/continuity [SPH]");
-      add_framework_module(make_momentum(*sph_, writes_stress), "framework/momentum [SPH]");
+      const auto sums = make_pair_sums();
+      add_framework_module(make_continuity(material_groups_, *sph_, sums), "framework/continuity [SPH]");
+      add_framework_module(make_momentum(*sph_, writes_stress, sums), "framework/momentum [SPH]");
     }
   }
 

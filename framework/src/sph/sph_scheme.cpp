@@ -115,8 +115,8 @@ class Continuity : public Module {
  public:
   // `share` keeps each particle's correction C_i = M_i^-T in the kernel_correction field, for the
   // momentum equation to use the very same corrected gradient (momentum_correction).
-  Continuity(std::vector<MaterialGroups> m, bool correct, bool share)
-      : materials_(std::move(m)), correct_(correct), share_(correct && share) {}
+  Continuity(std::vector<MaterialGroups> m, bool correct, bool share, std::shared_ptr<PairSums> sums)
+      : materials_(std::move(m)), correct_(correct), share_(correct && share), sums_(std::move(sums)) {}
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
@@ -188,7 +188,7 @@ class Continuity : public Module {
     constexpr int kL = 1, kM = 1 + D * D, kWidth = 1 + D * D + D * (D + 1) / 2;
     const auto gradient = kernel.pair_gradient<D>();
     const double* vol = volume_.data();
-    sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
+    sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
       double own[kWidth] = {};
       // Particle i's numbers in locals: the stores below go through double*, which could alias them.
       double xi[D], vi[D];
@@ -235,7 +235,7 @@ class Continuity : public Module {
     });
 #pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
-      const double* record = sums_.record(i);
+      const double* record = sums_->record(i);
       const double drho = record[0];
       const double* L = record + kL;
       Eigen::Matrix<double, D, D> M;
@@ -264,7 +264,7 @@ class Continuity : public Module {
   std::vector<MaterialGroups> materials_;
   bool correct_, share_;
   std::vector<double> volume_;
-  PairSums sums_;
+  std::shared_ptr<PairSums> sums_;
   FieldReader<Vector> x_, v_;
   FieldReader<Scalar> m_, h_;
   FieldWriter<Scalar> rho_, rate_;
@@ -275,7 +275,7 @@ class Continuity : public Module {
 
 class Momentum : public Module {
  public:
-  Momentum(const Params& sph, bool deviatoric)
+  Momentum(const Params& sph, bool deviatoric, std::shared_ptr<PairSums> sums)
       : cfl_(sph.real("cfl")),
         alpha_(sph.real("viscosity_alpha")),
         beta_(sph.real("viscosity_beta")),
@@ -283,7 +283,8 @@ class Momentum : public Module {
         n_(sph.real("artificial_stress_exponent")),
         hourglass_(sph.real("hourglass_control")),
         correct_(sph.boolean("gradient_correction") && sph.boolean("momentum_correction")),
-        deviatoric_(deviatoric) {}
+        deviatoric_(deviatoric),
+        sums_(std::move(sums)) {}
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
@@ -425,7 +426,7 @@ class Momentum : public Module {
     const double eps = eps_, exponent = n_, hourglass = hourglass_;
     const double* artificial = artificial_.data();
     const double* spacing = spacing_.data();
-    sums_.run(nl, n, kWidth, [&](std::size_t i, auto target) {
+    sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
       double own[kWidth] = {};
       // Particle i's numbers in locals: the stores below go through double*, which could alias them.
       double xi[D], vi[D], sigma_i[D * D];
@@ -504,7 +505,7 @@ class Momentum : public Module {
     });
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
-      const double* record = sums_.record(i);
+      const double* record = sums_->record(i);
       for (int a = 0; a < D; ++a) acc[i * D + a] += record[a];
       energy[i] += dt * record[kHeat];
       if (beta_ > 0) mu_max_[i] = record[kMu];
@@ -517,9 +518,9 @@ class Momentum : public Module {
   double cfl_, alpha_, beta_, eps_, n_;
   double hourglass_;
   bool correct_, deviatoric_;
+  std::shared_ptr<PairSums> sums_;
   std::vector<double> sigma_, artificial_, spacing_;
   std::vector<double> mu_max_;
-  PairSums sums_;
   std::uint64_t mu_revision_ = 0;  ///< Particles::revision() of mu_max_
   FieldReader<Vector> x_, v_;
   FieldReader<Scalar> m_, h_, rho_, pressure_, sound_speed_;
@@ -531,11 +532,13 @@ class Momentum : public Module {
 }  // namespace
 
 std::unique_ptr<Module> make_neighbour_search() { return std::make_unique<NeighbourSearch>(); }
-std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph) {
-  return std::make_unique<Continuity>(std::move(m), sph.boolean("gradient_correction"), sph.boolean("momentum_correction"));
+std::shared_ptr<PairSums> make_pair_sums() { return std::make_shared<PairSums>(); }
+std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph, std::shared_ptr<PairSums> sums) {
+  return std::make_unique<Continuity>(std::move(m), sph.boolean("gradient_correction"), sph.boolean("momentum_correction"),
+                                      std::move(sums));
 }
-std::unique_ptr<Module> make_momentum(const Params& sph, bool deviatoric) {
-  return std::make_unique<Momentum>(sph, deviatoric);
+std::unique_ptr<Module> make_momentum(const Params& sph, bool deviatoric, std::shared_ptr<PairSums> sums) {
+  return std::make_unique<Momentum>(sph, deviatoric, std::move(sums));
 }
 
 }  // namespace adaptsph

@@ -17,11 +17,17 @@ struct MaterialGroups {
   std::vector<std::string> groups;  ///< empty: every particle
 };
 
+class PairSums;
+/// The per-particle records the pair loops sum into: continuity and momentum use them in turn,
+/// each within its own call, so one is shared (it is the largest scratch array of a step).
+std::shared_ptr<PairSums> make_pair_sums();
+
 /// Brings the neighbour list up to date (stage neighbour_search).
 std::unique_ptr<Module> make_neighbour_search();
 /// Continuity and velocity gradient (stage density); checks every particle has one material.
-std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> materials, const Params& sph);
+std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> materials, const Params& sph,
+                                        std::shared_ptr<PairSums> sums);
 /// Momentum equation and the CFL time step (stage acceleration).
-std::unique_ptr<Module> make_momentum(const Params& sph, bool with_deviatoric_stress);
+std::unique_ptr<Module> make_momentum(const Params& sph, bool with_deviatoric_stress, std::shared_ptr<PairSums> sums);
 
 }  // namespace adaptsph
