@@ -109,8 +109,10 @@ TEST(Run, LeapfrogIsExactUnderUniformGravity) {
   const FieldArray& x = c.particles.field("position");
   const FieldArray& v = c.particles.field("velocity");
   for (std::size_t i = 0; i < c.particles.size(); ++i) {
-    // Initial lattice: cell centres of a 4 x 2 grid with 1 mm spacing.
-    double x0 = 0.0005 + 0.001 * (i % 4), y0 = 0.0005 + 0.001 * (i / 4);
+    // Initial lattice: cell centres of a 4 x 2 grid with 1 mm spacing, made in id order (the run
+    // stores the particles in cell order, so index i need not be id i).
+    const auto k = static_cast<std::size_t>(c.particles.id[i]);
+    double x0 = 0.0005 + 0.001 * (k % 4), y0 = 0.0005 + 0.001 * (k / 4);
     double vx = v0 * x0 / 0.004;
     EXPECT_NEAR(x.at(i)[0], x0 + vx * t, 1e-12) << i;
     EXPECT_NEAR(x.at(i)[1], y0 + v0 * t - 0.5 * g * t * t, 1e-12) << i;

@@ -81,8 +81,11 @@ for step, t in enumerate(times):
     pd = data.GetPointData()
     fetched = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
     check(fetched == sorted(args.arrays), "t = %g: fetched arrays %s" % (t, fetched))
+    # The run stores its particles in cell order, so points come in any order: match them by id.
     ids = array(data, "id")
-    check(ids == [float(i) for i in range(n)] or ids == list(range(n)), "t = %g: ids are not 0..%d" % (t, n - 1))
+    check(sorted(ids) == [float(i) for i in range(n)] or sorted(ids) == list(range(n)),
+          "t = %g: ids are not 0..%d" % (t, n - 1))
+    by_id = sorted(range(n), key=lambda i: ids[i])
     mass = array(data, "mass")
     check(all(close(m, mass_expected, 1e-12 * mass_expected) for m in mass),
           "t = %g: mass differs from density*spacing^2 = %g (%g..%g)" % (t, mass_expected, min(mass), max(mass)))
@@ -91,7 +94,8 @@ for step, t in enumerate(times):
     check(all(v == 0 for v in array(data, "level")), "t = %g: level" % t)
     check(all(v == 0 for v in array(data, "group")), "t = %g: group" % t)
     vel = array(data, "velocity")
-    pos = [data.GetPoint(i) for i in range(n)]
+    vel = [vel[i] for i in by_id]
+    pos = [data.GetPoint(i) for i in by_id]
     if first is None:
         first = (pos, vel)
         continue

@@ -1,5 +1,6 @@
 // Neighbour search on lattices: h = 1.2 spacing, support 2 (search radius 2.64 spacings with the
 // default skin, ~21 candidates in 2D, ~75 in 3D). items_per_second is particles per second.
+// BM_BuildCellOrder: the same lattices stored in cell order first (NeighbourList::cell_order).
 // BM_BuildMerged: the same lattices after 2x2 (2D) / 2x2x2 (3D) blocks, chosen at random, were
 // each replaced by one particle at their centre with twice the h, until a given per mille of the
 // particles are such merged ones (0: the plain lattice).
@@ -90,6 +91,19 @@ void BM_Build(benchmark::State& state, int d) {
   report(state, p, list);
 }
 
+/// The same lattice stored in cell order first, as refinement and coarsening leave the particles:
+/// each row is found in index order, so there is nothing to sort.
+void BM_BuildCellOrder(benchmark::State& state, int d) {
+  Particles p = lattice(d, state.range(0));
+  NeighbourList list;
+  store_in_cell_order(p, list);
+  for (auto _ : state) {
+    list.build(p);
+    benchmark::DoNotOptimize(list.pair_count());
+  }
+  report(state, p, list);
+}
+
 void BM_BuildMerged(benchmark::State& state, int d) {
   Particles p = merged_lattice(d, state.range(0), static_cast<int>(state.range(1)));
   NeighbourList list;
@@ -120,6 +134,8 @@ void BM_UpdateKeep(benchmark::State& state, int d) {
 
 BENCHMARK_CAPTURE(BM_Build, 2D, 2)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Build, 3D, 3)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_BuildCellOrder, 2D, 2)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_BuildCellOrder, 3D, 3)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_BuildMerged, 2D, 2)->Args({100000, 0})->Args({100000, 10})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_BuildMerged, 3D, 3)->Args({100000, 0})->Args({100000, 10})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_UpdateKeep, 2D, 2)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond)->UseRealTime();

@@ -117,9 +117,10 @@ class ADAPTSPH_API NeighbourList {
 };
 
 /// Stores the particles in list.cell_order() unless they are already; true if it moved them.
-/// Called where the particle set has just changed (refinement, coarsening): those points are the
-/// same in a run and in its restart, so a restarted run reorders exactly as the original. A run
-/// that never changes its set keeps the order its geometry made (particle k is the k-th created).
+/// Called at the start, every [SPH] reorder_every steps and where the particle set has just
+/// changed (refinement, coarsening): points that are the same in a run and in its restart, so a
+/// restarted run reorders exactly as the original. So particle k is not the k-th created: find a
+/// particle by its id.
 ADAPTSPH_API bool store_in_cell_order(Particles& particles, const NeighbourList& list);
 
 }  // namespace adaptsph

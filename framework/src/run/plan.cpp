@@ -336,7 +336,7 @@ class PlanBuilder {
       diag_.error(whole_deck_, "the deck has no [Kernel] block, but its SPH particles need one")
           .notes.push_back("add: [Kernel] type = gaussian []");
     // Adaptivity keeps the neighbour list in step with the particles it adds and removes.
-    if (needs_neighbours || refinement_ || coarsening_) add_framework_module(make_neighbour_search(), "framework/neighbour_search");
+    if (needs_neighbours || refinement_ || coarsening_) add_framework_module(make_neighbour_search(*sph_), "framework/neighbour_search");
     if (!material_groups_.empty()) {
       const auto sums = make_pair_sums();
       add_framework_module(make_continuity(material_groups_, *sph_, sums), "framework/continuity [SPH]");

@@ -61,6 +61,12 @@ const Schema& sph_schema() {
         .optional("0.1")
         .at_least(0)
         .at_most(1);
+    s.integer("reorder_every",
+              "store the particles in cell order (neighbours close in memory, a faster neighbour search) at the "
+              "start and every this many steps; refinement and coarsening also do it whenever they change the "
+              "particles; 0: only they do")
+        .optional("1000")
+        .at_least(0);
     return s;
   }();
   return s;
@@ -70,12 +76,16 @@ namespace {
 
 class NeighbourSearch : public Module {
  public:
+  explicit NeighbourSearch(long long reorder_every) : reorder_every_(reorder_every) {}
+
   void declare(ModuleDeclaration& d) override {
     d.runs_at(Stage::neighbour_search);
     x_ = d.reads<Vector>("position");
     h_ = d.reads<Scalar>("h");
   }
   void run(Stage, Simulation& sim) override {
+    // On the step number alone (step 0 is the start): a restarted run reorders where the original did.
+    if (reorder_every_ > 0 && sim.step % reorder_every_ == 0) store_in_cell_order(sim.particles, sim.neighbours);
     sim.neighbours.update(sim.particles);
     if (!checked_) check_counts(sim, x_.in(sim.particles), h_.in(sim.particles));
     checked_ = true;
@@ -104,6 +114,7 @@ class NeighbourSearch : public Module {
                                          " are needed in " + std::to_string(D) + "D)",
                        {"increase 'smoothing_length_factor' of the geometry (1.2 to 1.5 is usual)"});
   }
+  long long reorder_every_;
   bool checked_ = false;
   FieldReader<Vector> x_;
   FieldReader<Scalar> h_;
@@ -531,7 +542,9 @@ class Momentum : public Module {
 
 }  // namespace
 
-std::unique_ptr<Module> make_neighbour_search() { return std::make_unique<NeighbourSearch>(); }
+std::unique_ptr<Module> make_neighbour_search(const Params& sph) {
+  return std::make_unique<NeighbourSearch>(sph.integer("reorder_every"));
+}
 std::shared_ptr<PairSums> make_pair_sums() { return std::make_shared<PairSums>(); }
 std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph, std::shared_ptr<PairSums> sums) {
   return std::make_unique<Continuity>(std::move(m), sph.boolean("gradient_correction"), sph.boolean("momentum_correction"),

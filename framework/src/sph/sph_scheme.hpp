@@ -22,8 +22,9 @@ class PairSums;
 /// each within its own call, so one is shared (it is the largest scratch array of a step).
 std::shared_ptr<PairSums> make_pair_sums();
 
-/// Brings the neighbour list up to date (stage neighbour_search).
-std::unique_ptr<Module> make_neighbour_search();
+/// Brings the neighbour list up to date (stage neighbour_search), storing the particles in cell
+/// order first at the start and every [SPH] reorder_every steps.
+std::unique_ptr<Module> make_neighbour_search(const Params& sph);
 /// Continuity and velocity gradient (stage density); checks every particle has one material.
 std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> materials, const Params& sph,
                                         std::shared_ptr<PairSums> sums);
