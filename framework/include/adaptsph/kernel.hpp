@@ -52,10 +52,12 @@ class ADAPTSPH_API Kernel {
   struct PairGradient {
     const double* table;
     double support, sigma, inverse_step;
-    double operator()(double r2, double h) const {
+    double operator()(double r2, double h) const { return (*this)(r2, h, 1.0 / h); }
+    /// With 1 / h known (a pair of equal h: the particle's own), saving the division.
+    double operator()(double r2, double h, double inverse) const {
       const double reach = support * h;
       if (!(r2 < reach * reach)) return 0.0;
-      const double inverse = 1.0 / h, q = std::sqrt(r2) * inverse;
+      const double q = std::sqrt(r2) * inverse;
       const double inverse2 = inverse * inverse;
       const double s = q * inverse_step;
       const auto k = static_cast<std::size_t>(s);

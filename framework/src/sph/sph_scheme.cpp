@@ -207,14 +207,15 @@ class Continuity : public Module {
         xi[a] = x[i * D + a];
         vi[a] = v[i * D + a];
       }
-      const double mi = m[i], vol_i = vol[i], hi = h[i];
+      const double mi = m[i], vol_i = vol[i], hi = h[i], inverse_hi = 1.0 / hi;
       for (std::uint32_t j : nl.upper(i)) {
         double dx[D], r2 = 0.0;
         for (int a = 0; a < D; ++a) {
           dx[a] = xi[a] - x[j * D + a];
           r2 += dx[a] * dx[a];
         }
-        const double F = gradient(r2, 0.5 * (hi + h[j]));
+        const double hj = h[j];
+        const double F = hj == hi ? gradient(r2, hi, inverse_hi) : gradient(r2, 0.5 * (hi + hj));
         if (F == 0.0) continue;
         double* other = target(j);
         double dv[D], s = 0.0;
@@ -446,7 +447,7 @@ class Momentum : public Module {
         vi[a] = v[i * D + a];
       }
       for (int k = 0; k < D * D; ++k) sigma_i[k] = sigma[i * D * D + k];
-      const double mi = m[i], hi = h[i], ci = c[i], rhoi = rho[i];
+      const double mi = m[i], hi = h[i], ci = c[i], rhoi = rho[i], inverse_hi = 1.0 / hi;
       const double* Li = L + i * D * D;
       for (std::uint32_t j : nl.upper(i)) {
         double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
@@ -456,8 +457,8 @@ class Momentum : public Module {
           r2 += dx[a] * dx[a];
           vdotx += dv[a] * dx[a];
         }
-        const double hij = 0.5 * (hi + h[j]);
-        const double F = gradient(r2, hij);
+        const double hj = h[j], hij = 0.5 * (hi + hj);
+        const double F = hj == hi ? gradient(r2, hi, inverse_hi) : gradient(r2, hij);
         if (F == 0.0) continue;
         double* other = target(j);
         // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
