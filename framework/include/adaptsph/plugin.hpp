@@ -11,7 +11,7 @@
 #include <exception>
 
 /// Bumped whenever the module interface changes incompatibly.
-#define ADAPTSPH_ABI_VERSION 2
+#define ADAPTSPH_ABI_VERSION 3
 
 #define ADAPTSPH_STR_(x) #x
 #define ADAPTSPH_STR(x) ADAPTSPH_STR_(x)
