@@ -145,8 +145,8 @@ void report(benchmark::State& state, const Scene& s) {
 /// refinement of a run) or without (the arrays must grow: fresh memory, whose page faults cost
 /// much on virtual machines). `rebuild` adds what the stage does next, storing the particles in
 /// cell order, and the neighbour-list rebuild the changed particle set forces at the next step.
-void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild) {
-  Scene& s = lattice(d);
+/// The cubical pattern with equal masses, alpha = 0.85.
+SplitPattern cubical(int d) {
   SplitPattern pattern;
   const int children = d == 2 ? 4 : 8;
   for (int k = 0; k < children; ++k) {
@@ -156,8 +156,19 @@ void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild)
     pattern.lambda.push_back(1.0 / children);
   }
   pattern.alpha = 0.85;
+  return pattern;
+}
+
+std::vector<std::size_t> every_tenth(std::size_t n) {
   std::vector<std::size_t> parents;
-  for (std::size_t i = 0; i < s.sim->particles.size(); i += 10) parents.push_back(i);
+  for (std::size_t i = 0; i < n; i += 10) parents.push_back(i);
+  return parents;
+}
+
+void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild) {
+  Scene& s = lattice(d);
+  const SplitPattern pattern = cubical(d);
+  const std::vector<std::size_t> parents = every_tenth(s.sim->particles.size());
   for (auto _ : state) {
     state.PauseTiming();
     Particles p = s.sim->particles;
@@ -173,6 +184,22 @@ void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild)
   }
   report(state, s);
   state.counters["parents"] = static_cast<double>(parents.size());
+}
+
+/// One force evaluation of the lattice after BM_Refine10Percent's split, stored in cell order with
+/// its list rebuilt, as the next step has it: the rebuild's cost against the step it serves.
+void BM_ForcesAfterRefine10Percent(benchmark::State& state, int d) {
+  static std::map<int, std::unique_ptr<Scene>> cache;
+  auto& s = cache[d];
+  if (!s) {
+    s = make_scene(parse_deck_text(lattice_deck(d, d == 2 ? 316 : 46, 1.0, 0.0), "force-loop-refined.deck"));
+    Particles& p = s->sim->particles;
+    split_particles(p, every_tenth(p.size()), cubical(d), *s->sim->kernel(), s->sim->neighbours, {});
+    store_in_cell_order(p, s->sim->neighbours);
+    s->sim->neighbours.update(p);
+  }
+  for (auto _ : state) s->forces_through_scheduler();
+  report(state, *s);
 }
 
 /// Merges 10 % of the lattice in sets of N (2D: 2x2 blocks, 3D: 2x2x2) in one call, as the
@@ -467,6 +494,7 @@ BENCHMARK_CAPTURE(BM_SpacingPow, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealT
 BENCHMARK_CAPTURE(BM_Refine10Percent, 2D, 2, true, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Refine10Percent, 2D_arrays_grow, 2, false, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Refine10Percent, 2D_with_neighbour_rebuild, 2, true, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ForcesAfterRefine10Percent, 2D, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 2D, 2, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 2D_with_neighbour_rebuild, 2, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 2D_default_tolerance, 2, false, true)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -477,6 +505,7 @@ BENCHMARK_CAPTURE(BM_Forces, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime(
 BENCHMARK_CAPTURE(BM_Refine10Percent, 3D, 3, true, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Refine10Percent, 3D_arrays_grow, 3, false, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Refine10Percent, 3D_with_neighbour_rebuild, 3, true, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ForcesAfterRefine10Percent, 3D, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D, 3, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D_with_neighbour_rebuild, 3, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Coarsen10Percent, 3D_default_tolerance, 3, false, true)->Unit(benchmark::kMillisecond)->UseRealTime();
