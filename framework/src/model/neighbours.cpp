@@ -145,16 +145,6 @@ inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::in
   return true;
 }
 
-/// The number of candidates of binned particle k found by its own scan (branch-free, so that it
-/// vectorises).
-template <int D>
-inline std::size_t count_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g) {
-  std::size_t count = 0;
-  for (const Run run : stencil.runs)
-    for (std::uint32_t m = run.begin; m < run.end; ++m) count += close<D>(b, k, m, g);
-  return count - close<D>(b, k, k, g);  // k itself was counted if its reach is not 0
-}
-
 /// Calls emit(original index of j) for each candidate j of binned particle k found by its own
 /// scan, in cell order.
 template <int D, class Emit>
