@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace adaptsph {
 
@@ -438,83 +439,90 @@ class Momentum : public Module {
     const double eps = eps_, exponent = n_, hourglass = hourglass_;
     const double* artificial = artificial_.data();
     const double* spacing = spacing_.data();
-    sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
-      double own[kWidth] = {};
-      // Particle i's numbers in locals: the stores below go through double*, which could alias them.
-      double xi[D], vi[D], sigma_i[D * D];
-      for (int a = 0; a < D; ++a) {
-        xi[a] = x[i * D + a];
-        vi[a] = v[i * D + a];
-      }
-      for (int k = 0; k < D * D; ++k) sigma_i[k] = sigma[i * D * D + k];
-      const double mi = m[i], hi = h[i], ci = c[i], rhoi = rho[i], inverse_hi = 1.0 / hi;
-      const double* Li = L + i * D * D;
-      for (std::uint32_t j : nl.upper(i)) {
-        double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
+    // The terms a deck switches off are compiled out of the pair loop.
+    auto pairs = [&](auto viscous_on, auto stress_on, auto hourglass_on) {
+      constexpr bool kViscous = decltype(viscous_on)::value, kStress = decltype(stress_on)::value;
+      constexpr bool kHourglass = decltype(hourglass_on)::value;
+      sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
+        double own[kWidth] = {};
+        // Particle i's numbers in locals: the stores below go through double*, which could alias them.
+        double xi[D], vi[D], sigma_i[D * D];
         for (int a = 0; a < D; ++a) {
-          dx[a] = xi[a] - x[j * D + a];
-          dv[a] = vi[a] - v[j * D + a];
-          r2 += dx[a] * dx[a];
-          vdotx += dv[a] * dx[a];
+          xi[a] = x[i * D + a];
+          vi[a] = v[i * D + a];
         }
-        const double hj = h[j], hij = 0.5 * (hi + hj);
-        const double F = hj == hi ? gradient(r2, hi, inverse_hi) : gradient(r2, hij);
-        if (F == 0.0) continue;
-        double* other = target(j);
-        // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
-        // forces make is the pair's dissipated work, half to each particle, so that kinetic +
-        // internal energy is kept (Monaghan 1992, eq. 4.3).
-        double visc = 0.0;
-        if (viscous && vdotx < 0) {
-          const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
-          own[kMu] = std::max(own[kMu], -mu);
-          other[kMu] = std::max(other[kMu], -mu);
-          visc = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
-          const double heat = 0.5 * visc * F * vdotx;
-          own[kHeat] += m[j] * heat;
-          other[kHeat] += mi * heat;
-        }
-        double fn = 0.0;
-        if (eps > 0) {
-          const double f = kernel.value(std::sqrt(r2), hij) / kernel.value(0.5 * (spacing[i] + spacing[j]), hij);
-          fn = exponent == 4.0 ? (f * f) * (f * f) : std::pow(f, exponent);
-        }
-        if (hourglass > 0) {
-          // Viscosity mu = zeta rho c h on e_ij = (v_j - v_i) - (L_i + L_j)/2 (x_j - x_i), the part of the pair's
-          // velocity difference that no linear field explains: the zero-energy modes, which L cannot see.
-          const double mu = hourglass * 0.5 * (rhoi + rho[j]) * 0.5 * (ci + c[j]) * hij;
-          const double scale = 2.0 * mu / (rhoi * rho[j]) * F;
+        for (int k = 0; k < D * D; ++k) sigma_i[k] = sigma[i * D * D + k];
+        const double mi = m[i], hi = h[i], ci = c[i], rhoi = rho[i], inverse_hi = 1.0 / hi;
+        const double* Li = L + i * D * D;
+        for (std::uint32_t j : nl.upper(i)) {
+          double dx[D], dv[D], r2 = 0.0, vdotx = 0.0;
           for (int a = 0; a < D; ++a) {
-            double e = -dv[a];
-            for (int b = 0; b < D; ++b) e += 0.5 * (Li[a * D + b] + L[j * D * D + a * D + b]) * dx[b];
-            const double g = scale * e;
-            own[a] -= m[j] * g;
-            other[a] += mi * g;
-            own[kHeat] += 0.5 * m[j] * g * dv[a];
-            other[kHeat] += 0.5 * mi * g * dv[a];
+            dx[a] = xi[a] - x[j * D + a];
+            dv[a] = vi[a] - v[j * D + a];
+            r2 += dx[a] * dx[a];
+            vdotx += dv[a] * dx[a];
+          }
+          const double hj = h[j], hij = 0.5 * (hi + hj);
+          const double F = hj == hi ? gradient(r2, hi, inverse_hi) : gradient(r2, hij);
+          if (F == 0.0) continue;
+          double* other = target(j);
+          // Monaghan artificial viscosity, only for approaching pairs. The heat the viscous pair
+          // forces make is the pair's dissipated work, half to each particle, so that kinetic +
+          // internal energy is kept (Monaghan 1992, eq. 4.3).
+          double visc = 0.0;
+          if (kViscous && vdotx < 0) {
+            const double mu = hij * vdotx / (r2 + 0.01 * hij * hij);
+            own[kMu] = std::max(own[kMu], -mu);
+            other[kMu] = std::max(other[kMu], -mu);
+            visc = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
+            const double heat = 0.5 * visc * F * vdotx;
+            own[kHeat] += m[j] * heat;
+            other[kHeat] += mi * heat;
+          }
+          double fn = 0.0;
+          if constexpr (kStress) {
+            const double f = kernel.value(std::sqrt(r2), hij) / kernel.value(0.5 * (spacing[i] + spacing[j]), hij);
+            fn = exponent == 4.0 ? (f * f) * (f * f) : std::pow(f, exponent);
+          }
+          if constexpr (kHourglass) {
+            // Viscosity mu = zeta rho c h on e_ij = (v_j - v_i) - (L_i + L_j)/2 (x_j - x_i), the part of the pair's
+            // velocity difference that no linear field explains: the zero-energy modes, which L cannot see.
+            const double mu = hourglass * 0.5 * (rhoi + rho[j]) * 0.5 * (ci + c[j]) * hij;
+            const double scale = 2.0 * mu / (rhoi * rho[j]) * F;
+            for (int a = 0; a < D; ++a) {
+              double e = -dv[a];
+              for (int b = 0; b < D; ++b) e += 0.5 * (Li[a * D + b] + L[j * D * D + a * D + b]) * dx[b];
+              const double g = scale * e;
+              own[a] -= m[j] * g;
+              other[a] += mi * g;
+              own[kHeat] += 0.5 * m[j] * g * dv[a];
+              other[kHeat] += 0.5 * mi * g * dv[a];
+            }
+          }
+          const double* sigma_j = sigma + j * D * D;
+          const double mjF = m[j] * F, miF = mi * F;
+          for (int a = 0; a < D; ++a) {
+            double t = 0.0;
+            for (int b = 0; b < D; ++b) {
+              double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
+              if constexpr (kStress) T += fn * (artificial[i * D * D + a * D + b] + artificial[j * D * D + a * D + b]);
+              if (a == b) T -= visc;
+              t += T * dx[b];
+            }
+            own[a] += mjF * t;
+            other[a] -= miF * t;
           }
         }
-        const double* sigma_j = sigma + j * D * D;
-        const double mjF = m[j] * F, miF = mi * F;
-        for (int a = 0; a < D; ++a) {
-          double t = 0.0;
-          for (int b = 0; b < D; ++b) {
-            double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
-            if (eps > 0) T += fn * (artificial[i * D * D + a * D + b] + artificial[j * D * D + a * D + b]);
-            if (a == b) T -= visc;
-            t += T * dx[b];
-          }
-          own[a] += mjF * t;
-          other[a] -= miF * t;
-        }
-      }
-      double* mine = target(i);
-      for (int a = 0; a <= kHeat; ++a) mine[a] += own[a];
-      mine[kMu] = std::max(mine[kMu], own[kMu]);
-    }, [](double* into, const double* from) {
-      for (int a = 0; a <= kHeat; ++a) into[a] += from[a];
-      into[kMu] = std::max(into[kMu], from[kMu]);
-    });
+        double* mine = target(i);
+        for (int a = 0; a <= kHeat; ++a) mine[a] += own[a];
+        mine[kMu] = std::max(mine[kMu], own[kMu]);
+      }, [&](double* into, const double* from) {
+        for (int a = 0; a <= kHeat; ++a) into[a] += from[a];
+        into[kMu] = std::max(into[kMu], from[kMu]);
+      });
+    };
+    auto with = [](bool on, auto&& next) { on ? next(std::true_type{}) : next(std::false_type{}); };
+    with(viscous, [&](auto V) { with(eps > 0, [&](auto S) { with(hourglass > 0, [&](auto H) { pairs(V, S, H); }); }); });
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       const double* record = sums_->record(i);
