@@ -65,7 +65,7 @@ class ADAPTSPH_API Particles {
   /// For a restart: the particle set becomes `n` particles whose identity vectors and fields the
   /// caller then fills, ids continue from `next`, and the group indices mean `groups`.
   void restore(std::size_t n, std::int64_t next, std::vector<std::string> groups);
-  /// Changes whenever particles are appended or removed (unique across Particles objects, copies
+  /// Changes whenever particles are appended, removed or reordered (unique across Particles objects, copies
   /// and moves included), so a cached look-up by index knows it must find its particles by id
   /// again, even when as many were added as removed.
   std::uint64_t revision() const { return revision_.value; }
