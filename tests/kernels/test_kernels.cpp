@@ -273,19 +273,24 @@ TEST_P(KernelTest, CompactSupport) {
   }
 }
 
-// The pair loops' form from r^2 is the same gradient (to a few ulp: it multiplies by 1/h where the
-// other divides by h) and 0 on and past the support.
+// The pair loops' form from r^2 (Kernel::PairGradient) is the same gradient (to a few ulp: it
+// multiplies by 1/h where the other divides by h), the same with 1/h passed in, and 0 on and past
+// the support.
 TEST_P(KernelTest, GradientFromTheSquaredDistance) {
   const double inf = std::numeric_limits<double>::infinity();
+  auto pair = [&](double r2, double h, double inverse) {
+    return d() == 2 ? table().pair_gradient<2>()(r2, h, inverse) : table().pair_gradient<3>()(r2, h, inverse);
+  };
   for (double h : {1e-3, 0.5, 1.0, 3.7}) {
     const double edge = R() * h;
     for (double r : {edge, std::nextafter(edge, inf), 1.5 * edge, inf})
-      EXPECT_EQ(table().gradient_over_r_squared(r * r, h), 0.0) << label() << ", r = " << r << ", h = " << h;
+      EXPECT_EQ(pair(r * r, h, 1.0 / h), 0.0) << label() << ", r = " << r << ", h = " << h;
     const double scale = std::abs(table().gradient_over_r(0.0, h));
     for (int i = 0; i <= 10000; ++i) {
       const double r = i < 10000 ? edge * i / 10000.0 : std::nextafter(edge, 0.0);
-      EXPECT_NEAR(table().gradient_over_r_squared(r * r, h), table().gradient_over_r(r, h), 1e-13 * scale)
-          << label() << ", r = " << r << ", h = " << h;
+      const double g = d() == 2 ? table().pair_gradient<2>()(r * r, h) : table().pair_gradient<3>()(r * r, h);
+      EXPECT_EQ(g, pair(r * r, h, 1.0 / h)) << label() << ", r = " << r << ", h = " << h;
+      EXPECT_NEAR(g, table().gradient_over_r(r, h), 1e-13 * scale) << label() << ", r = " << r << ", h = " << h;
     }
   }
 }

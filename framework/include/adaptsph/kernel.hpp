@@ -38,16 +38,11 @@ class ADAPTSPH_API Kernel {
     double q = r / h;
     return q >= support_ ? 0.0 : sigma_ / (power(h) * h * h) * lookup(g_, q);
   }
-  /// The same from r^2, for pair loops: a pair beyond the support costs a multiplication, one
-  /// inside it one square root and one division. (Rounding may put q a hair past the support
-  /// for r just inside it; the table's last entries cover that.)
-  double gradient_over_r_squared(double r2, double h) const {
-    return dimension_ == 2 ? pair_gradient<2>()(r2, h) : pair_gradient<3>()(r2, h);
-  }
-
-  /// gradient_over_r_squared with the table's numbers held by value: a pair loop keeps them in
-  /// registers (through a Kernel&, every store to a double could have changed them, so the
-  /// compiler reloads them after each).
+  /// gradient_over_r from r^2, for pair loops: a pair beyond the support costs a multiplication,
+  /// one inside it one square root and one division (none when 1 / h is passed in). Rounding may
+  /// put q a hair past the support for r just inside it; the table's last entries cover that.
+  /// The table's numbers are held by value, so a pair loop keeps them in registers (through a
+  /// Kernel&, every store to a double could have changed them, and the compiler reloads them).
   template <int D>
   struct PairGradient {
     const double* table;
