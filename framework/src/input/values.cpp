@@ -164,15 +164,41 @@ std::string readable(const std::string& expr) {
   return out;
 }
 
-ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::string>& all_names) {
+Quantity evaluate_component(const std::string& text, const DeckVariables& vars);
+
+// Why a deck variable that should be a number is text: its value's own evaluation error.
+std::string why_not_numeric(const DeckVariables::Variable& v, const DeckVariables& vars) {
+  static thread_local bool explaining = false;  // a text variable may use another one
+  if (explaining) return {};
+  explaining = true;
+  std::string why;
+  try {
+    evaluate_component(v.text, vars);
+  } catch (const ValueError& err) {
+    why = err.what();
+  }
+  explaining = false;
+  return why;
+}
+
+ValueError from_parser_error(const mu::ParserError& e, const std::vector<std::string>& all_names,
+                             const DeckVariables& vars) {
   std::vector<std::string> notes, names;
   for (const auto& n : all_names)
     if (n.rfind("__ref_", 0) != 0) names.push_back(n);
   if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
     std::string tok = e.GetToken();
-    std::string near = nearest(tok, names);
-    notes.push_back("'" + tok + "' is not a variable, function or unit" +
-                    (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
+    const DeckVariables::Variable* text = vars.find(tok);
+    if (text && !text->numeric) {
+      // A variable whose value does not evaluate is kept as text (a name, a file): say so, and why.
+      std::string why = why_not_numeric(*text, vars);
+      notes.push_back("the deck variable '" + tok + "' = '" + text->text + "' is not a number" +
+                      (why.empty() ? std::string() : ": " + why));
+    } else {
+      std::string near = nearest(tok, names);
+      notes.push_back("'" + tok + "' is not a variable, function or unit" +
+                      (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
+    }
   }
   std::string msg = e.GetMsg();
   return ValueError("cannot evaluate '" + readable(e.GetExpr()) + "': " + msg, static_cast<int>(e.GetPos()), notes);
@@ -247,7 +273,7 @@ Quantity evaluate_component(const std::string& text, const DeckVariables& vars) 
     ev.setup(vars, false, s.expr);
     q = ev.infer();
   } catch (const mu::ParserError& e) {
-    throw from_parser_error(e, ev.names);
+    throw from_parser_error(e, ev.names, vars);
   }
   if (s.unit) {
     if (q.dimension_known && !q.dimension.dimensionless())
@@ -440,7 +466,7 @@ Expression::Expression(const std::string& text, const DeckVariables& vars) : imp
       throw ValueError("'" + readable(s.expr) + "' is already a " + q.dimension.name() + "; the unit '" + s.unit_text +
                        "' would multiply it");
   } catch (const mu::ParserError& e) {
-    throw from_parser_error(e, impl_->ev.names);
+    throw from_parser_error(e, impl_->ev.names, impl_->vars);
   }
 }
 
