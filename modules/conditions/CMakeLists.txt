@@ -1,1 +1,1 @@
-adaptsph_builtin_family(adaptsph_conditions SOURCES gravity.cpp initial_velocity.cpp motion.cpp register.cpp)
+adaptsph_builtin_family(adaptsph_conditions SOURCES damping.cpp gravity.cpp initial_velocity.cpp motion.cpp register.cpp)

@@ -4,6 +4,7 @@
 
 namespace {
 void register_conditions(adaptsph::Registrar& r) {
+  adaptsph::conditions::register_damping(r);
   adaptsph::conditions::register_gravity(r);
   adaptsph::conditions::register_initial_velocity(r);
   adaptsph::conditions::register_motion(r);

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 using namespace adaptsph;
@@ -18,6 +20,7 @@ struct Captured {
   double time = 0;
   long long steps = 0;
   int setups = 0;
+  std::map<std::string, double> monitors;
 };
 Captured* g_capture = nullptr;
 
@@ -34,6 +37,7 @@ class Probe : public Module {
     g_capture->particles = sim.particles;
     g_capture->time = sim.time;
     g_capture->steps = sim.step;
+    g_capture->monitors = sim.monitors;
   }
 };
 
@@ -119,6 +123,42 @@ TEST(Run, LeapfrogIsExactUnderUniformGravity) {
     EXPECT_NEAR(v.at(i)[0], vx, 1e-12) << i;
     EXPECT_NEAR(v.at(i)[1], v0 - g * t, 1e-12) << i;
   }
+}
+
+// condition/damping alone: every particle's velocity decays as v0 exp(-c t), and the work it
+// publishes is the kinetic energy lost. The leapfrog's kick uses the velocity at the start of the
+// step, so the decay is first order in c dt: the error is measured at two steps and must shrink
+// with the step (halving dt halves it).
+TEST(Run, DampingDecaysTheVelocityAndAccountsForTheEnergy) {
+  auto damped = [](const std::string& dt) {
+    std::string t = with_dt(dt);
+    const std::string gravity = "  [gravity]\n    type = gravity\n    acceleration = '0 -9.81 m/s^2'\n  []\n";
+    t.replace(t.find(gravity), gravity.size(), "  [drag]\n    type = damping\n    coefficient = 10 1/s\n  []\n");
+    return run_deck(t);
+  };
+  const double c = 10, t = 0.25, v0 = 3.0, m = 1000 * 1e-6;  // 1 mm^2 cells of 1000 kg/m^3, per unit thickness
+  double error[2];
+  int k = 0;
+  for (const char* dt : {"1 ms", "0.5 ms"}) {
+    Captured run = damped(dt);
+    ASSERT_EQ(run.particles.size(), 8u);
+    const FieldArray& v = run.particles.field("velocity");
+    double kinetic0 = 0, kinetic = 0, worst = 0;
+    for (std::size_t i = 0; i < run.particles.size(); ++i) {
+      const auto id = static_cast<std::size_t>(run.particles.id[i]);
+      const double vx0 = v0 * (0.0005 + 0.001 * (id % 4)) / 0.004;
+      for (double u0 : {vx0, v0}) kinetic0 += 0.5 * m * u0 * u0;
+      kinetic += 0.5 * m * (v.at(i)[0] * v.at(i)[0] + v.at(i)[1] * v.at(i)[1]);
+      worst = std::max(worst, std::abs(v.at(i)[1] / (v0 * std::exp(-c * t)) - 1));
+    }
+    const double dissipated = run.monitors.at("Conditions/drag/dissipated_energy");
+    std::printf("[ measured ] dt = %s: velocity against v0 exp(-c t) %.2e, (kinetic + dissipated) / initial - 1 = %.2e\n", dt,
+                worst, (kinetic + dissipated) / kinetic0 - 1);
+    EXPECT_LT(worst, 0.02);  // first order: c dt = 0.01 per step over 250 steps, about (c dt / 2) c t
+    EXPECT_NEAR((kinetic + dissipated) / kinetic0, 1.0, 0.02);
+    error[k++] = worst;
+  }
+  EXPECT_NEAR(error[0] / error[1], 2.0, 0.2);
 }
 
 // The last step is shortened to land on end_time exactly.
