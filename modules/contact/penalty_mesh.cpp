@@ -9,6 +9,11 @@
 // With reference_mass the spring follows each particle's size, a = (m / m_ref)^(1/dim): R and s
 // scale with a, psi with a^(dim-1) (the same pressure per wetted area), so the children of a split
 // meet the wall as their parent did at its own scale, and their step shrinks with a, as the CFL step.
+// With reference_spacing as well, R and s stay fixed and a particle's distance is counted from its
+// own surface, half its spacing out from its centre: d + (1 - a) s_ref / 2. The outer children of
+// a split have their parent's surface, so a split (or merge) in contact with a flat wall keeps the
+// contact force and energy; with R scaled instead, the outer children land deep inside their own
+// smaller range and are thrown off.
 #include "contact.hpp"
 #include "mesh.hpp"
 
@@ -42,11 +47,20 @@ class PenaltyMesh : public Module {
         friction_velocity_(a.params.real("friction_velocity")),
         factor_(a.params.real("time_step_factor")),
         reference_mass_(a.params.has("reference_mass") ? a.params.real("reference_mass") : 0.0),
+        reference_spacing_(a.params.has("reference_spacing") ? a.params.real("reference_spacing") : 0.0),
         dim_(a.dimension) {
     if (body_names_.empty())
       throw a.params.param_error("bodies", "names no body", {"name [Bodies] sub-blocks, e.g. bodies = floor"});
     if (!(s_ <= R_))
       throw a.params.param_error("switch_distance", "must not exceed 'range'", {"s = R (the default) gives a purely repulsive force"});
+    if (reference_spacing_ > 0 && reference_mass_ <= 0)
+      throw a.params.param_error("reference_spacing", "needs 'reference_mass'",
+                                 {"a particle's size is (m / reference_mass)^(1/dim) times reference_spacing"});
+    // A particle's surface is at most reference_spacing / 2 inside its centre's distance.
+    if (reference_spacing_ > 0 && !(R_ >= reference_spacing_ / 2))
+      throw a.params.param_error("reference_spacing", "is more than twice 'range': the smallest particles could never touch",
+                                 {"with reference_spacing the range is counted from the particle's centre at the reference size; "
+                                  "take range >= reference_spacing / 2 (range = reference_spacing / 2: contact begins at the surface)"});
     // |dF/dd| is largest at d = 0 (eq. 17 differentiated).
     stiffness_ = psi_ * (4 * R_ * R_ - 2 * (R_ - s_) * (R_ - s_)) / (R_ * s_ * (2 * R_ - s_));
   }
@@ -100,17 +114,18 @@ class PenaltyMesh : public Module {
           if (!groups_.contains(p.group[i])) continue;
           const Spring k = spring(m[i]);
           const Vec3 xi{x[i * D], x[i * D + 1], D == 3 ? x[i * D + 2] : 0.0};
-          mesh.find(body.to_body(xi), k.R, found);
+          mesh.find(body.to_body(xi), k.R - k.offset, found);
           if (found.empty()) continue;
           const Vec3 vi{v[i * D], v[i * D + 1], D == 3 ? v[i * D + 2] : 0.0};
           const Vec3 vrel = vi - body.velocity_at(xi);
           Vec3 f{0.0, 0.0, 0.0};
           for (const SurfaceContact& sc : found) {
             const Vec3 nrm = body.rotate(sc.normal);
-            const double elastic = penalty(k, sc.distance);
+            const double d = sc.distance + k.offset;  // from the particle's surface, with reference_spacing
+            const double elastic = penalty(k, d);
             const double vn = dot(vrel, nrm);
             // Critical damping of the local spring, so a damping ratio means the same at any depth.
-            const double c = damping_ > 0 ? 2 * damping_ * std::sqrt(local_stiffness(k, sc.distance) * m[i]) : 0.0;
+            const double c = damping_ > 0 ? 2 * damping_ * std::sqrt(local_stiffness(k, d) * m[i]) : 0.0;
             double fn = elastic - c * vn;
             // Damping may slow a particle leaving the surface, but not hold it there.
             if (!attraction_) fn = std::max(fn, 0.0);
@@ -121,11 +136,11 @@ class PenaltyMesh : public Module {
               if (speed > 0) fc = fc + (-friction_ * std::abs(fn) * std::min(1.0, speed / friction_velocity_) / speed) * vt;
             }
             f = f + fc;
-            potential_[i] += energy(k, sc.distance);
+            potential_[i] += energy(k, d);
             // Power of the non-conservative part against the relative motion.
             dissipation_[i] -= dot(fc - elastic * nrm, vrel);
             nearest_[i] = std::min(nearest_[i], sc.behind ? 0.0 : sc.distance);
-            nearest_fraction_[i] = std::min(nearest_fraction_[i], sc.behind ? 0.0 : sc.distance / k.R);
+            nearest_fraction_[i] = std::min(nearest_fraction_[i], sc.behind ? 0.0 : d / k.R);
           }
           count_[i] = static_cast<int>(found.size());
           force_[i] = f;
@@ -170,15 +185,17 @@ class PenaltyMesh : public Module {
   }
 
  private:
-  // The spring of a particle of mass m: psi, R, s, and its stiffness |F'(0)| relative to the deck's.
+  // The spring of a particle of mass m: psi, R, s, its stiffness |F'(0)| relative to the deck's,
+  // and what is added to its centre's distance from the wall.
   struct Spring {
-    double psi, R, s, stiffness;
+    double psi, R, s, stiffness, offset;
   };
   Spring spring(double m) const {
-    if (reference_mass_ <= 0) return {psi_, R_, s_, 1.0};
+    if (reference_mass_ <= 0) return {psi_, R_, s_, 1.0, 0.0};
     const double a = std::pow(m / reference_mass_, 1.0 / dim_);
     const double area = dim_ == 3 ? a * a : a;
-    return {psi_ * area, R_ * a, s_ * a, area / a};
+    if (reference_spacing_ > 0) return {psi_ * area, R_, s_, area, (1 - a) * reference_spacing_ / 2};
+    return {psi_ * area, R_ * a, s_ * a, area / a, 0.0};
   }
   // Eq. 17, without its attractive part unless asked.
   double penalty(const Spring& k, double d) const {
@@ -236,7 +253,8 @@ class PenaltyMesh : public Module {
   double psi_, R_, s_;
   bool attraction_;
   double damping_, friction_, friction_velocity_, factor_;
-  double reference_mass_;  // 0: one spring for every particle
+  double reference_mass_;     // 0: one spring for every particle
+  double reference_spacing_;  // 0: R and s scale with the particle's size
   int dim_;
   double stiffness_ = 0.0;
   double dissipated_ = 0.0;
@@ -279,6 +297,12 @@ void register_penalty_mesh(Registrar& r) {
          "the particle mass psi, range and switch_distance are meant for; a particle of mass m then gets R and s "
          "times a = (m / reference_mass)^(1/dim) and psi times a^(dim-1), so split and merged particles keep the "
          "wall pressure and a step that scales with their size (default: one spring for every particle)")
+      .optional()
+      .above(0);
+  s.real("reference_spacing", dim::length,
+         "the particle spacing of reference_mass; with it R and s stay fixed and each particle's distance is counted "
+         "from its own surface, d + (1 - a) reference_spacing / 2, so a split or merge in contact keeps the contact "
+         "force and energy (needs reference_mass; at most 2 range)")
       .optional()
       .above(0);
   s.real("time_step_factor", dim::none, "the step is at most this times 1 / sqrt(k / m_min)").optional("0.3").above(0).at_most(2);

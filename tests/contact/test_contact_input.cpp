@@ -120,3 +120,18 @@ TEST(ContactInput, UnknownBodyIsReportedBeforeTheFirstStep) {
   EXPECT_NE(r.log.find("there is no body 'flor'"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("floor"), std::string::npos) << r.log;
 }
+
+// reference_spacing gives the particle's size only with reference_mass, and the smallest particles
+// must still reach the wall: both are refused at check with the parameter's location.
+TEST(ContactInput, ReferenceSpacingNeedsReferenceMassAndRange) {
+  const std::string head = "  [floor]\n    type = penalty_mesh\n    bodies = floor\n    psi = 10 N\n    range = 0.2 mm\n";
+  Result r = run("check", scene(kFloor, head + "    reference_spacing = 0.4 mm\n  []\n"), "spacing-alone");
+  EXPECT_EQ(r.status, 1) << r.log;
+  EXPECT_NE(r.log.find("spacing-alone.deck:"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("'reference_spacing': needs 'reference_mass'"), std::string::npos) << r.log;
+  r = run("check", scene(kFloor, head + "    reference_mass = 0.25 mg\n    reference_spacing = 0.5 mm\n  []\n"), "spacing-range");
+  EXPECT_EQ(r.status, 1) << r.log;
+  EXPECT_NE(r.log.find("more than twice 'range'"), std::string::npos) << r.log;
+  r = run("check", scene(kFloor, head + "    reference_mass = 0.25 mg\n    reference_spacing = 0.4 mm\n  []\n"), "spacing-good");
+  EXPECT_EQ(r.status, 0) << r.log;
+}

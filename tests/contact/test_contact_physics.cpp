@@ -342,6 +342,30 @@ TEST(TorusMembrane, FallsFreelyIsStoppedAndRebounds) {
   EXPECT_NEAR(-a_after, g, 1e-6 * g);      // flying free again
 }
 
+// The same block pressed into the floor (its bottom layer 0.3 dx from it, inside R = dx / 2) and
+// split whole at the end of the first step. With reference_spacing each particle's distance counts
+// from its own surface, so the 4 children under each bottom particle have their parent's surface
+// and together their parent's force: 36 psi (1 - 0.6)^4 = 9.216 N before and after the split. With
+// R scaled by the size instead (no reference_spacing), the children sit at 0.05 dx, a fifth of
+// their R, and push 16 times as hard (measured: 9.21 N -> 147 N, the contact energy x 16).
+TEST(SplitInContact, ReferenceSpacingKeepsTheContactForce) {
+  Table t = run_deck("split-on-floor.deck", "split-contact",
+                     "gap=-0.2mm Contact/floor/psi=10N Contact/floor/reference_spacing=1mm Problem/end_time=1us");
+  ASSERT_GT(t.rows.size(), 3u);
+  ASSERT_EQ(t.at(1, "particles"), 8 * 144);  // split at the end of the first step
+  const double expected = 36 * 10.0 * std::pow(1 - 0.3 / 0.5, 4);
+  const double before = -t.at(1, "Bodies/floor/force_z"), after = -t.at(2, "Bodies/floor/force_z");
+  const double energy_before = t.at(1, "Contact/floor/potential_energy"), energy_after = t.at(2, "Contact/floor/potential_energy");
+  std::printf("[ measured ] force %.5f N before the split, %.5f N after (%.2e), contact energy %.3e J -> %.3e J (%.2e); "
+              "expected %.5f N\n", before, after, after / before - 1, energy_before, energy_after,
+              energy_after / energy_before - 1, expected);
+  // One step of the block's own motion changes the force by 0.05-0.1 % (measured without the split).
+  EXPECT_NEAR(before / expected, 1.0, 2e-3);
+  EXPECT_NEAR(after / before, 1.0, 5e-3);
+  EXPECT_NEAR(energy_after / energy_before, 1.0, 5e-3);
+  EXPECT_EQ(t.at(2, "Contact/floor/contacts"), 4 * 36);
+}
+
 // A block at rest just outside the floor's range, split whole at the first step
 // (decks/contact/split-on-floor.deck). With reference_mass each child has the spring of its own
 // size: its children stay outside their range, nothing moves, and the spring's step halves with
