@@ -40,6 +40,7 @@ class PenaltyMesh : public Module {
         damping_(a.params.real("damping")),
         friction_(a.params.real("friction")),
         friction_velocity_(a.params.real("friction_velocity")),
+        stick_limit_(a.params.boolean("friction_stick_limit")),
         factor_(a.params.real("time_step_factor")),
         reference_mass_(a.params.has("reference_mass") ? a.params.real("reference_mass") : 0.0),
         dim_(a.dimension) {
@@ -118,7 +119,12 @@ class PenaltyMesh : public Module {
             if (friction_ > 0) {
               const Vec3 vt = vrel - vn * nrm;
               const double speed = norm(vt);
-              if (speed > 0) fc = fc + (-friction_ * std::abs(fn) * std::min(1.0, speed / friction_velocity_) / speed) * vt;
+              double ft = friction_ * std::abs(fn) * std::min(1.0, speed / friction_velocity_);
+              // The force that stops the sliding within the step (it acts for dt over the two half
+              // kicks), shared among the particle's contacts: friction then cannot reverse the
+              // sliding, so it is stable at any step and needs no limit of its own.
+              if (stick_limit_ && sim.dt > 0) ft = std::min(ft, m[i] * speed / (sim.dt * static_cast<double>(found.size())));
+              if (speed > 0) fc = fc + (-ft / speed) * vt;
             }
             f = f + fc;
             potential_[i] += energy(k, sc.distance);
@@ -165,7 +171,7 @@ class PenaltyMesh : public Module {
     const Spring k = spring(m_min);
     const double omega = std::sqrt(stiffness_ * k.stiffness / m_min);
     double rate = omega * std::max(1.0, damping_);
-    if (friction_ > 0) rate = std::max(rate, friction_ * k.psi / (m_min * friction_velocity_));
+    if (friction_ > 0 && !stick_limit_) rate = std::max(rate, friction_ * k.psi / (m_min * friction_velocity_));
     return factor_ / rate;
   }
 
@@ -235,7 +241,9 @@ class PenaltyMesh : public Module {
   SourceLocation groups_where_;
   double psi_, R_, s_;
   bool attraction_;
-  double damping_, friction_, friction_velocity_, factor_;
+  double damping_, friction_, friction_velocity_;
+  bool stick_limit_;
+  double factor_;
   double reference_mass_;  // 0: one spring for every particle
   int dim_;
   double stiffness_ = 0.0;
@@ -275,6 +283,11 @@ void register_penalty_mesh(Registrar& r) {
   s.real("friction_velocity", dim::velocity, "sliding speed below which friction is proportional to it (regularisation)")
       .optional("1 mm/s")
       .above(0);
+  s.boolean("friction_stick_limit",
+            "friction never exceeds the force that stops the sliding within one step, m |v_t| / dt, so a particle can "
+            "stick, and friction no longer limits the step: friction_velocity may then be far below the sliding speeds "
+            "(default: the step is limited to 0.3 m v_reg / (mu psi))")
+      .optional("false");
   s.real("reference_mass", dim::mass,
          "the particle mass psi, range and switch_distance are meant for; a particle of mass m then gets R and s "
          "times a = (m / reference_mass)^(1/dim) and psi times a^(dim-1), so split and merged particles keep the "
