@@ -38,6 +38,7 @@ add_subdirectory(tensile)      # the ordinary tensile test, with and without ref
 add_subdirectory(taylor_bar)   # Taylor bar impact, 3D: Johnson-Cook, heating, penalty wall (label: physics)
 add_subdirectory(notched)    # FE reference of the notched specimen: Gmsh + CalculiX (label: physics)
 add_subdirectory(output)     # output/picture: PNG files, colours, refined rims, input errors
+add_subdirectory(cutting)
 add_subdirectory(checkpoint) # a checkpoint read with h5py, as docs/checkpoint.md shows
 add_subdirectory(study)      # adaptsph study: its file, measures, extrapolation; studies run as a user does (label: physics)
 add_subdirectory(fuzz)       # libFuzzer target for the deck parser
