@@ -8,6 +8,9 @@
 // damaged and intact particles averages undamaged deviators only; particles with D = 0 skip the
 // restore. Compressive pressure is never scaled: a fully damaged
 // particle (D = 1) keeps only its compressive pressure, and no tension and no deviatoric stress.
+// Its signal speed then loses the shear part the strength model added, (1 - D) of 4G / (3 rho):
+// failed material carrying no tension expands freely, and with the full shear term a particle at
+// a quarter of its density would set a step half as long for a stiffness it no longer has.
 #include "solid.hpp"
 
 #include <adaptsph/parallel.hpp>
@@ -34,6 +37,8 @@ class Damage : public Module {
     stress_ = d.updates<Tensor>("stress");
     pressure_ = d.updates<Scalar>("pressure");
     von_mises_ = d.updates<Scalar>("von_mises");
+    sound_speed_ = d.updates<Scalar>("sound_speed");
+    density_ = d.reads<Scalar>("density");
     plastic_strain_ = d.reads<Scalar>("plastic_strain");
     d.needs_from_material("plastic_strain", "damage grows with plastic strain",
                           "use a plastic strength model: [Strength] type = von_mises (or johnson_cook) ... []");
@@ -42,7 +47,10 @@ class Damage : public Module {
     declare_growth(d);
   }
 
-  void setup(Simulation& sim) override { groups_.resolve(sim.particles, {}); }
+  void setup(Simulation& sim) override {
+    groups_.resolve(sim.particles, {});
+    shear_ = material_.shear_modulus();
+  }
 
   void run(Stage stage, Simulation& sim) override {
     if (stage == Stage::equation_of_state) {
@@ -83,6 +91,8 @@ class Damage : public Module {
     double* S = stress_.in(p);
     double* pr = pressure_.in(p);
     double* vm = von_mises_.in(p);
+    double* c = sound_speed_.in(p);
+    const double* rho = density_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       if (!groups_.contains(p.group[i])) continue;
@@ -90,13 +100,18 @@ class Damage : public Module {
       std::copy(S + i * k, S + (i + 1) * k, intact + i * k);
       if (!(D[i] > 0.0)) continue;
       const double keep = 1.0 - D[i];
-      for (std::size_t c = 0; c < k; ++c) S[i * k + c] *= keep;
+      for (std::size_t q = 0; q < k; ++q) S[i * k + q] *= keep;
       if (pr[i] < 0.0) pr[i] *= keep;
       vm[i] *= keep;
+      // The strength stage set c^2 = c_bulk^2 + 4G / (3 rho); the carried deviator is (1 - D) of it.
+      c[i] = std::sqrt(std::max(c[i] * c[i] - D[i] * 4.0 * shear_ / (3.0 * rho[i]), 0.0));
     }
   }
 
   FieldWriter<Tensor> stress_, intact_;
+  FieldWriter<Scalar> sound_speed_;
+  FieldReader<Scalar> density_;
+  double shear_ = 0.0;
   // What restore() reads, at the equation-of-state stage.
   FieldReader<Tensor> restore_intact_;
   FieldReader<Scalar> restore_damage_;

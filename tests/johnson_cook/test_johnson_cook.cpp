@@ -422,6 +422,7 @@ TEST(MaxPlasticStrainDamage, FailsAtTheFractureStrain) {
       EXPECT_LT(ep - de, fracture);
     } else {
       ASSERT_EQ(p.value("damage"), 0.0);
+      ASSERT_NEAR(p.value("sound_speed"), std::sqrt(4 * kG / (3 * kRho)), 1e-9 * std::sqrt(4 * kG / (3 * kRho)));
       if (ep > 0.01) {
         ASSERT_NEAR(p.value("von_mises") / sigma_y, 1.0, 1e-12);
       }
@@ -430,6 +431,9 @@ TEST(MaxPlasticStrainDamage, FailsAtTheFractureStrain) {
   ASSERT_GT(failed_at, 0);
   EXPECT_EQ(p.value("von_mises"), 0.0);
   EXPECT_EQ(p.value("pressure"), 0.0);
+  // The signal speed: the harness gives a bulk speed of 0, the strength model adds the shear part
+  // 4G / (3 rho), and a failed particle, carrying no deviator, loses it again.
+  EXPECT_NEAR(p.value("sound_speed"), 0.0, 1e-6 * std::sqrt(4 * kG / (3 * kRho)));
   std::printf("[measured] max_plastic_strain failed at applied strain %.4f (eps_F + sigma_y / 3G = %.4f)\n",
               p.strain(), fracture + sigma_y / (3 * kG));
 }
