@@ -1,7 +1,7 @@
 # The orthogonal cutting scene (decks/cutting/orthogonal-cutting.deck) and the tool's friction
 # (decks/cutting/friction-slide.deck) through the adaptsph executable, labelled 'physics' like
 # tests/taylor_bar.
-add_executable(cutting_tests test_friction.cpp)
+add_executable(cutting_tests test_cutting.cpp test_friction.cpp)
 target_link_libraries(cutting_tests PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_definitions(cutting_tests PRIVATE
   ADAPTSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
