@@ -4,6 +4,8 @@ rake angle, friction coefficient and flow stress.
 
   /usr/bin/python3 decks/cutting/cutting_analysis.py OUTPUT_DIR [--deck-vars 'dx=0.05mm ...']
       [--steady-from 1.0] [--plots DIR] [--json FILE]
+  /usr/bin/python3 decks/cutting/cutting_analysis.py --compare PNG OUTPUT_DIR:label ...
+      (the cutting and thrust force of several runs against the tool travel, in one plot)
 
 OUTPUT_DIR holds history.csv, particles_*.vtp and meshes_tool_*.vtp. The geometry is the deck's
 default (the variables below); pass the overrides the run had with --deck-vars (lengths in mm,
@@ -208,7 +210,32 @@ def plots(h, v, out, plot_dir, label):
     fig.savefig(os.path.join(plot_dir, "forces.png"), dpi=130)
 
 
+def compare(png, runs):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7.5, 5.6), sharex=True)
+    for run in runs:
+        out, label = run.split(":", 1)
+        h = read_history(os.path.join(out, "history.csv"))
+        travel = -h["Bodies/tool/displacement_x"] * 1e3
+        a.plot(travel, h["Bodies/tool/force_x"] / 1e3, lw=1, label=label)
+        b.plot(travel, h["Bodies/tool/force_y"] / 1e3, lw=1, label=label)
+    a.set_ylabel("cutting force $F_c$ [kN/m]")
+    b.set_ylabel("thrust force $F_t$ [kN/m]")
+    b.set_xlabel("tool travel [mm]")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+    print(png)
+
+
 def main():
+    if len(sys.argv) > 2 and sys.argv[1] == "--compare":
+        compare(sys.argv[2], sys.argv[3:])
+        return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--deck-vars", default="")
