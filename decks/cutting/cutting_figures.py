@@ -3,14 +3,16 @@ rendered by ParaView's pvbatch:
 
   cutting-fig13a.png        uniform run: von Mises stress (blue low, red high)
   cutting-fig13b.png        adaptive run: particle mass (blue low: refined, red high: base lattice)
-  cutting-temperature.png   adaptive run: temperature from the plastic work
+  cutting-temperature.png   adaptive run: temperature from the plastic work, 293-700 K (failed
+                            particles of the parting band, which go on heating, take the top colour)
 
   PYTHONPATH=/path/to/python3-paraview/usr/lib/python3/dist-packages \\
     xvfb-run -a pvbatch decks/cutting/cutting_figures.py UNIFORM_OUT ADAPTIVE_OUT OUT_DIR [TIME_US]
 
 UNIFORM_OUT and ADAPTIVE_OUT are the runs' output directories (particles.pvd, meshes_tool.pvd);
 TIME_US picks the output time nearest to it (default: the last). The tool is drawn as its outline,
-the mesh cut by the plane z = 0 (a 2D tool is a prism across z = 0).
+the mesh cut by the plane z = 0 (a 2D tool is a prism across z = 0). Each particle is a disc of
+half its spacing at the reference density, sqrt(m / rho0) / 2.
 """
 import os
 import sys
@@ -18,6 +20,7 @@ import sys
 from paraview import simple as pv
 
 SIZE = (1400, 760)
+RHO0 = 7700.0   # kg/m^3, orthogonal-cutting.deck
 
 
 def nearest(values, t):
@@ -33,13 +36,15 @@ def white(view):
         pass
 
 
-def picture(out, array, title, png, time_us=None, unit_scale=1.0, label=None):
+def picture(out, array, title, png, time_us=None, unit_scale=1.0, label=None, value_range=None):
     particles = pv.PVDReader(FileName=os.path.join(out, "particles.pvd"))
     times = list(particles.TimestepValues)
     time = times[-1] if time_us is None else nearest(times, time_us * 1e-6)
     at = pv.ForceTime(Input=particles, ForcedTime=time, IgnorePipelineTime=1)
     field = pv.Calculator(Input=at, ResultArrayName="shown", Function=f"{array} * {unit_scale:.12g}")
-    radius = pv.Calculator(Input=field, ResultArrayName="radius", Function="0.5 * sqrt(mass / density)")
+    # the size a particle has at the reference density: failed particles, which carry no tension,
+    # expand and would be drawn as large discs
+    radius = pv.Calculator(Input=field, ResultArrayName="radius", Function=f"0.5 * sqrt(mass / {RHO0})")
     tool = pv.PVDReader(FileName=os.path.join(out, "meshes_tool.pvd"))
     tool_at = pv.ForceTime(Input=tool, ForcedTime=nearest(list(tool.TimestepValues), time), IgnorePipelineTime=1)
     outline = pv.Slice(Input=tool_at)
@@ -60,7 +65,11 @@ def picture(out, array, title, png, time_us=None, unit_scale=1.0, label=None):
     pv.ColorBy(d, ("POINTS", "shown"))
     lut = pv.GetColorTransferFunction("shown")
     lut.ApplyPreset("Cool to Warm", True)   # red: high, blue: low, as in the paper
-    d.RescaleTransferFunctionToDataRange(False, True)
+    if value_range:
+        lut.RescaleTransferFunction(*value_range)
+        lut.AutomaticRescaleRangeMode = "Never"
+    else:
+        d.RescaleTransferFunctionToDataRange(False, True)
     bar = pv.GetScalarBar(lut, view)
     bar.Title = label or array
     bar.ComponentTitle = ""
@@ -105,7 +114,7 @@ def main(argv):
     picture(adaptive, "mass", "adaptive SPH: particle mass", os.path.join(out_dir, "cutting-fig13b.png"),
             time_us, 1e6, "mass per unit width [mg/m]")
     picture(adaptive, "temperature", "adaptive SPH: temperature", os.path.join(out_dir, "cutting-temperature.png"),
-            time_us, 1.0, "temperature [K]")
+            time_us, 1.0, "temperature [K]", (293.0, 700.0))
 
 
 if __name__ == "__main__":
