@@ -118,6 +118,9 @@ class JohnsonCook : public Module {
     if (tracks_temperature_) {
       temperature_ = d.updates<Scalar>("temperature");
       homologous_temperature_ = d.writes<Scalar>("homologous_temperature");
+      // The damage of the last step, when the material has a damage model: the heat is the work
+      // of the deviator the particle carries, (1 - D) of the one integrated here.
+      damage_ = d.reads_if_present<Scalar>("damage");
     }
   }
 
@@ -157,6 +160,7 @@ class JohnsonCook : public Module {
     const double* rho = density_.in(p);
     double* c = sound_speed_.in(p);
     double* T = tracks_temperature_ ? temperature_.in(p) : nullptr;
+    const double* damage = tracks_temperature_ ? damage_.in(p) : nullptr;
     double* Ts = tracks_temperature_ ? homologous_temperature_.in(p) : nullptr;
     const double dt = sim.dt, G = shear_;
     const double room_thermal = thermal_factor(room_);
@@ -177,7 +181,8 @@ class JohnsonCook : public Module {
         ep[i] += dep;
         if (heating_) {
           // Taylor-Quinney: the fraction beta of the plastic work sigma_y dep per volume becomes heat.
-          T[i] += taylor_quinney_ * yield * dep / (rho[i] * specific_heat_);
+          const double carried = damage ? 1.0 - damage[i] : 1.0;
+          T[i] += taylor_quinney_ * carried * yield * dep / (rho[i] * specific_heat_);
           Ts[i] = homologous(T[i]);
         }
       }
@@ -197,6 +202,7 @@ class JohnsonCook : public Module {
   FieldWriter<Tensor> stress_;
   FieldReader<Scalar> density_;
   FieldWriter<Scalar> sound_speed_, plastic_strain_, von_mises_, plastic_strain_rate_;
+  FieldReader<Scalar> damage_;
   FieldWriter<Scalar> temperature_, homologous_temperature_;  // when it tracks temperature
 };
 

@@ -330,6 +330,30 @@ TEST(JohnsonCookHeating, TemperatureRiseIsTheTaylorQuinneyFractionOfPlasticWork)
   }
 }
 
+// A failed particle (D = 1) carries no deviator, so its plastic flow does no work and heats nothing:
+// perfectly plastic JC (A = 711 MPa) with max_plastic_strain at 0.133, heated by the plastic work,
+// rises by beta A ep / (rho c) up to the fracture strain and then stays at that temperature.
+TEST(JohnsonCookHeating, FailedMaterialIsNotHeated) {
+  const double beta = 0.9, c = 486.0, A = 711e6, fracture = 0.133;
+  std::ostringstream s;
+  s.precision(17);
+  s << "[Strength]\n type = johnson_cook\n A = " << A << "\n B = 0\n n = 0\n specific_heat = " << c
+    << " J/(kg*K)\n taylor_quinney = " << beta << "\n[]\n[Damage]\n type = max_plastic_strain\n fracture_strain = "
+    << fracture << "\n[]\n";
+  MaterialPoint p(2, s.str());
+  const double rate = 1e3, de = 1e-4;
+  while (p.value("damage") < 1.0 && p.strain() < 1.0) p.step(rate, de / rate, 1.0 / 3);
+  ASSERT_EQ(p.value("damage"), 1.0);
+  const double at_failure = p.value("temperature"), ep_failure = p.value("plastic_strain");
+  // the step that failed it was still heated with the intact stress (D is the last step's)
+  EXPECT_NEAR(at_failure - 293.15, beta * A * ep_failure / (kRho * c), 1e-9 * at_failure);
+  for (int k = 0; k < 2000; ++k) p.step(rate, de / rate, 1.0 / 3);
+  std::printf("[measured] failed at ep = %.4f, %.2f K; after %.2f more plastic strain %.2f K\n", ep_failure, at_failure,
+              p.value("plastic_strain") - ep_failure, p.value("temperature"));
+  EXPECT_GT(p.value("plastic_strain"), ep_failure + 0.1);  // the undamaged deviator goes on flowing
+  EXPECT_EQ(p.value("temperature"), at_failure);
+}
+
 TEST(JohnsonCookHeating, NoTemperatureFieldUnlessAsked) {
   MaterialPoint p(2, strength_block(kSteel));
   EXPECT_FALSE(p.has("temperature"));
