@@ -3,8 +3,7 @@ rendered by ParaView's pvbatch:
 
   cutting-fig13a.png        uniform run: von Mises stress (blue low, red high)
   cutting-fig13b.png        adaptive run: particle mass (blue low: refined, red high: base lattice)
-  cutting-temperature.png   adaptive run: temperature from the plastic work, 293-700 K (failed
-                            particles of the parting band, which go on heating, take the top colour)
+  cutting-temperature.png   adaptive run: temperature from the plastic work, 293-700 K
 
   PYTHONPATH=/path/to/python3-paraview/usr/lib/python3/dist-packages \\
     xvfb-run -a pvbatch decks/cutting/cutting_figures.py UNIFORM_OUT ADAPTIVE_OUT OUT_DIR [TIME_US]
