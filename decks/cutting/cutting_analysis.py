@@ -23,7 +23,8 @@ Definitions (the steady window is the tool travel from --steady-from mm to the e
   phi        shear angle from the ratio, tan phi = r cos(gamma) / (1 - r sin(gamma)); phi_zone from
              the primary shear zone itself: the principal axis of the particles ahead of the edge,
              between the cut line and the surface, weighted by their plastic strain rate above
-             half the largest.
+             half the largest (at 0.05-0.1 mm it scatters by 10-40 deg between snapshots:
+             the zone is a few particles wide; the angle from the ratio is the one to quote).
   Theory     k = sigma_y / sqrt(3) (von Mises, plane strain), beta = atan(mu):
              Merchant (1945):   phi = 45 deg + gamma / 2 - beta / 2
              Lee-Shaffer (1951): phi = 45 deg + gamma - beta
