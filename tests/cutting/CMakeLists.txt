@@ -1,6 +1,6 @@
 # The orthogonal cutting scene (decks/cutting/orthogonal-cutting.deck) and the tool's friction
 # (decks/cutting/friction-slide.deck) through the adaptsph executable, labelled 'physics' like
-# tests/taylor_bar. The cut takes about 75 s on an idle core, 120 s on a busy one (the timeout leaves room).
+# tests/taylor_bar. The cut takes about 75 s on an idle core, up to 620 s on a busy one (the timeout leaves room).
 add_executable(cutting_tests test_cutting.cpp test_friction.cpp)
 target_link_libraries(cutting_tests PRIVATE GTest::gtest GTest::gtest_main)
 target_compile_definitions(cutting_tests PRIVATE
