@@ -342,6 +342,69 @@ TEST(TorusMembrane, FallsFreelyIsStoppedAndRebounds) {
   EXPECT_NEAR(-a_after, g, 1e-6 * g);      // flying free again
 }
 
+// decks/contact/torus-membrane-adaptive.deck, coarse (dx = 1.5 mm: two layers, 1 568 particles),
+// to 4.5 ms: the impact, its splits and the rebound, side by side with the uniform run at the same
+// spacing. The test adds a group for the top half of the membrane under the torus's tube (the
+// footprint) and sums the refined mass (children: an eighth of the parents' mass) in it and in the
+// rest of the membrane.
+//   - The first children appear while the torus touches, and all of them in the footprint: the
+//     contact loads the membrane before its bending does (at 1 mm and in this run alike).
+//   - The energy (membrane, contact, torus, the damping's and contact's work) departs from E0 by at
+//     most 5 % of E0 more than the uniform run's does. The uniform run has an SPH excursion of its
+//     own (measured 11.9 %: the internal energy is not exactly the stored elastic energy while the
+//     membrane deforms), the adaptive one 15.3 % (the margin was set after seeing these); before
+//     distances were counted from each particle's surface, the first splits under the torus took
+//     the energy to 3.3 E0.
+//   - The torus is thrown back up at more than 0.3 of its impact speed (measured: uniform 0.65 m/s,
+//     adaptive 0.57 m/s).
+TEST(TorusMembraneAdaptive, RefinesTheFootprintFirstAndKeepsTheEnergy) {
+  const double dx = 1.5e-3, parent_mass = 1000 * dx * dx * dx;
+  const std::string children = "mass<" + std::to_string(parent_mass / 2);
+  const std::string in_footprint = "sum:mass:footprint:" + children, elsewhere = "sum:mass:membrane:" + children;
+  const std::string args = "dx=1.5mm Problem/end_time=4.5ms Geometry/footprint/type=region_group "
+                           "'Geometry/footprint/region=(sqrt(x^2 + y^2) - major)^2 < minor^2 && z > -thickness / 2' "
+                           "'Outputs/history/reductions=" + in_footprint + " " + elsewhere + "'";
+  Table t = run_deck("torus-membrane-adaptive.deck", "torus-adaptive", args);
+  Table u = run_deck("torus-membrane.deck", "torus-uniform-coarse", args);
+  ASSERT_GT(t.rows.size(), 100u);
+  ASSERT_GT(u.rows.size(), 100u);
+  std::size_t first = 0;
+  while (first < t.rows.size() && t.at(first, "refinement/children_total") == 0) ++first;
+  ASSERT_LT(first, t.rows.size()) << "nothing was refined";
+  struct Balance {
+    double worst = 0, last = 0, rebound = -1;
+  };
+  auto balance = [](const Table& h) {
+    auto energy = [&](std::size_t i) {
+      double e = 0;
+      for (const char* c : {"kinetic_energy", "internal_energy", "Contact/torus/potential_energy", "Contact/torus/dissipated_energy",
+                            "Conditions/damping/dissipated_energy", "Bodies/torus/kinetic_energy", "Bodies/torus/potential_energy"})
+        e += h.at(i, c);
+      return e;
+    };
+    Balance b;
+    for (std::size_t i = 0; i < h.rows.size(); ++i) {
+      b.worst = std::max(b.worst, std::abs(energy(i) / energy(0) - 1));
+      b.rebound = std::max(b.rebound, h.at(i, "Bodies/torus/velocity_z"));
+    }
+    b.last = energy(h.rows.size() - 1) / energy(0) - 1;
+    return b;
+  };
+  const Balance adaptive = balance(t), uniform = balance(u);
+  std::printf("[ measured ] first children at %.3f ms: %.0f, %.3g kg of them in the footprint, %.3g kg elsewhere, "
+              "%.0f contacts; %.0f children by 4.5 ms\n",
+              1e3 * t.at(first, "time"), t.at(first, "refinement/children_total"), t.at(first, in_footprint),
+              t.at(first, elsewhere), t.at(first, "Contact/torus/contacts"), t.at(t.rows.size() - 1, "refinement/children_total"));
+  std::printf("[ measured ] energy: largest departure from E0 %.2f %% adaptive, %.2f %% uniform; at 4.5 ms %+.2f %% and "
+              "%+.2f %%; rebound %.3f and %.3f m/s\n",
+              100 * adaptive.worst, 100 * uniform.worst, 100 * adaptive.last, 100 * uniform.last, adaptive.rebound, uniform.rebound);
+  EXPECT_GT(t.at(first, "Contact/torus/contacts"), 0);
+  EXPECT_GT(t.at(first, in_footprint), 0);
+  EXPECT_EQ(t.at(first, elsewhere), 0);
+  EXPECT_LT(adaptive.worst, uniform.worst + 0.05);
+  EXPECT_GT(adaptive.rebound, 0.3 * 1.0);  // v0 = 1 m/s
+}
+
 // The same block pressed into the floor (its bottom layer 0.3 dx from it, inside R = dx / 2) and
 // split whole at the end of the first step. With reference_spacing each particle's distance counts
 // from its own surface, so the 4 children under each bottom particle have their parent's surface
