@@ -124,7 +124,7 @@ TEST(AdaptivityRules, SelectionsFollowParticlesWhenAsManyAreMadeAsMerged) {
     if (sim.step != 2) return;
     // Split one body particle (+3) and merge a 2x2 block of others (-3), both left of the pull grip.
     const std::size_t parent = nearest(p, 4.5e-3, 0.5e-3);
-    made = split_particles(p, {parent}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, sim.step});
+    made = split_particles(p, {parent}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, sim.step, ChildStress::linear});
     std::vector<std::size_t> block = {nearest(p, 6.5e-3, 0.5e-3), nearest(p, 7.5e-3, 0.5e-3), nearest(p, 6.5e-3, 1.5e-3),
                                       nearest(p, 7.5e-3, 1.5e-3)};
     MergeOptions o;
@@ -312,7 +312,7 @@ TEST(AdaptivityRules, ChildrenOfMergedParticlesWaitAndMergeAsAFamily) {
   ASSERT_EQ(p.level[merged], -1);
   sim.neighbours.update(p);
   sim.step = 10;
-  split_particles(p, {merged}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, sim.step});
+  split_particles(p, {merged}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, sim.step, ChildStress::linear});
   std::vector<std::size_t> children;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.origin[i] == merged_id) children.push_back(i);
@@ -404,7 +404,7 @@ TEST(AdaptivityRules, NothingMergesOrInterpolatesAcrossGroups) {
   Simulation& sim = s.setup();
   Particles& p = sim.particles;
   const std::size_t steel = nearest(p, 4.5e-3, 2.5e-3), aluminium = nearest(p, 5.5e-3, 2.5e-3);
-  split_particles(p, {steel, aluminium}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1});
+  split_particles(p, {steel, aluminium}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1, ChildStress::linear});
   double worst = 0;
   for (std::size_t i = p.size() - 8; i < p.size(); ++i) {
     const double rho0 = p.group[i] == p.find_group("left") ? 7800 : 2700;
@@ -420,7 +420,7 @@ TEST(AdaptivityRules, FamiliesThatCanNoLongerBeRestoredAreForgotten) {
   Session s(deck(box("block", "0 0", "4 mm, 4 mm"), ""));
   Simulation& sim = s.setup();
   Particles& p = sim.particles;
-  split_particles(p, {nearest(p, 1.5e-3, 1.5e-3)}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1});
+  split_particles(p, {nearest(p, 1.5e-3, 1.5e-3)}, cubical(), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1, ChildStress::linear});
   ASSERT_EQ(p.retired.size(), 1u);
   const std::size_t n = p.size();
   // Two children with an original: their family cannot be completed again.

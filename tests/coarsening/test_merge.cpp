@@ -140,7 +140,7 @@ void check_family_restore(int dim) {
     parents[p.id[i]] = {p.point(i), p.field("mass").data[i], p.field("h").data[i], p.origin[i], p.level[i]};
   }
   const std::set<std::int64_t> ids_before(p.id.begin(), p.id.end());
-  split_particles(p, split, cubical(dim), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1});
+  split_particles(p, split, cubical(dim), *sim.kernel(), sim.neighbours, {ChildVelocity::copy, 1, ChildStress::linear});
   sim.neighbours.update(p);
   std::vector<char> eligible(p.size(), 1);
   auto sets = dynamic_cast<const CoarseningStrategy&>(*strategy("family", dim)).group(sim, eligible);

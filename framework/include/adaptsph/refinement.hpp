@@ -91,20 +91,36 @@ enum class ChildVelocity {
   interpolate,  ///< Shepard-normalised SPH interpolation at the child's position: smoother, not conserving
 };
 
+/// How children get the parent's elastic state: the deviatoric stress (`stress`, and `intact_stress`
+/// of a damage model) and the density (from which the EOS makes the pressure).
+enum class ChildStress {
+  /// f_c = f_p + (grad f)_p . (x_c - x_p), with the Bonet-Lok corrected gradient over the parent's
+  /// neighbours of its own group: exact for a linear field, and the family's mass-weighted mean is
+  /// the parent's value (the pattern's mass centroid is the parent). Copying instead gives each
+  /// child the state of its parent's centre, an error of h o_c . grad f; in a bent body that error
+  /// is an eigenstrain the body keeps after it is unloaded (the stress is a memory of the strain).
+  linear,
+  /// the parent's stress; the density Shepard-interpolated (below)
+  copy,
+};
+
 struct SplitOptions {
   ChildVelocity velocity = ChildVelocity::copy;
   long long step = 0;  ///< recorded in the children's `refined_at_step`
+  ChildStress stress = ChildStress::linear;
 };
 
 /// Replaces each listed parent by the pattern's children, scaled by the parent's h:
 ///   x_c = x_p + h_p o_c,  m_c = lambda_c m_p,  h_c = alpha h_p,  level_c = level_p + 1,
 ///   origin_c = id_p (the family, for coarsening), refined_at_step_c = options.step.
-/// The density, when the particles have one, is the Shepard-normalised SPH interpolation
+/// With ChildStress::linear the stress, `intact_stress` and the density are reconstructed linearly
+/// from the parent's neighbours of the same group (so of the same material) before the split; where
+/// those neighbours do not span every direction (the correction matrix is near-singular) the stress
+/// is copied and the density is the Shepard-normalised SPH interpolation
 ///   rho_c = sum_j m_j W(x_c - x_j, h_j) / sum_j (m_j / rho_j) W(x_c - x_j, h_j)
-/// over the parent and its neighbours of the same group (so of the same material) before the split
-/// (exact for a uniform density). Every other
-/// field (stress, plastic strain, damage, temperature, specific energies, a plugin's fields) is
-/// copied from the parent: they are intensive. Parents are removed; children get fresh ids, and
+/// over the same particles (exact for a uniform density), as it always is with ChildStress::copy.
+/// Every other field (plastic strain, damage, temperature, specific energies, a plugin's fields)
+/// is copied from the parent: they are intensive, and a copy keeps them within their bounds. Parents are removed; children get fresh ids, and
 /// each parent's origin and h are kept in Particles::retired so a family merge can restore it.
 /// `neighbours` must be up to date for the particles as they are. Returns the children created.
 ADAPTSPH_API std::size_t split_particles(Particles& particles, const std::vector<std::size_t>& parents,

@@ -6,6 +6,8 @@
 #include <adaptsph/simulation.hpp>
 #include <adaptsph/state.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,23 +26,77 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
   const bool has_density = p.has_field("density");
   const bool interpolate_velocity = options.velocity == ChildVelocity::interpolate;
 
-  // Child positions, densities and (optionally) velocities are computed before anything moves,
-  // from the parents' neighbourhoods as they are.
+  // The fields reconstructed linearly (ChildStress::linear): the elastic state, which the strain
+  // history wrote and which unloading must take back at each child's own position.
+  std::vector<std::string> linear_names;
+  if (options.stress == ChildStress::linear && has_density) {
+    linear_names.push_back("density");
+    for (const char* name : {"stress", "intact_stress"})
+      if (p.has_field(name)) linear_names.push_back(name);
+  }
+  std::vector<const FieldArray*> linear;
+  for (const std::string& name : linear_names) linear.push_back(&p.field(name));
+  std::size_t width = 0;  // components of all linear fields together
+  for (const FieldArray* f : linear) width += static_cast<std::size_t>(f->components);
+
+  // Child positions, densities, the linear fields and (optionally) velocities are computed before
+  // anything moves, from the parents' neighbourhoods as they are.
   const double* x = p.field("position").data.data();
   const double* v = p.field("velocity").data.data();
   const double* m = p.field("mass").data.data();
   const double* h = p.field("h").data.data();
   const double* rho = has_density ? p.field("density").data.data() : nullptr;
   std::vector<double> child_x(n_new * dim), child_rho(has_density ? n_new : 0), child_v(interpolate_velocity ? n_new * dim : 0);
+  std::vector<double> child_linear(n_new * width);
+  std::vector<char> reconstructed(parents.size(), 0);
   const std::size_t n_parents = parents.size();
 #pragma omp parallel for schedule(static) if (n_parents * per_parent >= kMinParallelLoop)
   for (std::size_t k = 0; k < n_parents; ++k) {
     const std::size_t a = parents[k];
     auto nb = neighbours.of(a);
+    // Gradients of the linear fields at the parent, corrected as the velocity gradient is
+    // (Bonet & Lok): grad f = G M^-1 with G = sum_j V_j (f_j - f_a) (x) grad W and
+    // M = sum_j V_j (x_j - x_a) (x) grad W, so a linear field gives its own gradient.
+    Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(width), dim);
+    if (width > 0) {
+      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(dim, dim);
+      for (std::uint32_t j : nb) {
+        if (p.group[j] != p.group[a]) continue;  // the parent's own material
+        double dx[3] = {0.0, 0.0, 0.0};
+        for (int d = 0; d < dim; ++d) dx[d] = x[a * dim + d] - x[j * dim + d];
+        const double F = kernel.gradient_over_r(std::sqrt(squared_distance(x + a * dim, x + j * dim, dim)), 0.5 * (h[a] + h[j]));
+        if (F == 0.0) continue;
+        const double w = m[j] / rho[j] * F;
+        Eigen::Index row = 0;
+        for (const FieldArray* f : linear)
+          for (int c = 0; c < f->components; ++c, ++row) {
+            const double df = f->data[j * f->components + c] - f->data[a * f->components + c];
+            for (int b = 0; b < dim; ++b) gradient(row, b) += w * df * dx[b];
+          }
+        for (int r = 0; r < dim; ++r)
+          for (int b = 0; b < dim; ++b) M(r, b) -= w * dx[r] * dx[b];
+      }
+      // The continuity module's test: too few neighbours for M to span every direction.
+      if (std::fabs(M.determinant()) > 1e-3 * std::pow(M.norm() / std::sqrt(double(dim)), dim)) {
+        gradient = (gradient * M.inverse()).eval();
+        reconstructed[k] = 1;
+      }
+    }
     for (std::size_t c = 0; c < per_parent; ++c) {
       const std::size_t out = k * per_parent + c;
       double* xc = &child_x[out * dim];
       for (int d = 0; d < dim; ++d) xc[d] = x[a * dim + d] + h[a] * pattern.offsets[c][d];
+      if (reconstructed[k]) {
+        std::size_t row = 0;
+        for (const FieldArray* f : linear)
+          for (int cc = 0; cc < f->components; ++cc, ++row) {
+            double value = f->data[a * f->components + cc];
+            for (int d = 0; d < dim; ++d) value += gradient(static_cast<Eigen::Index>(row), d) * h[a] * pattern.offsets[c][d];
+            child_linear[out * width + row] = value;
+          }
+        // A density gradient steep enough to give a child no positive density is no linear field.
+        if (!(child_linear[out * width] > 0.0)) reconstructed[k] = 0;
+      }
       if (!has_density && !interpolate_velocity) continue;
       double mass_sum = 0.0, volume_sum = 0.0, mv[3] = {0.0, 0.0, 0.0};
       // Only the parent's own group, so its material: at an interface densities must not blend.
@@ -86,6 +142,13 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
       pm[i] = pattern.lambda[c] * pm[a];
       ph[i] = pattern.alpha * ph[a];
       if (prho) prho[i] = child_rho[out];
+      if (reconstructed[k]) {  // after the density above, which it replaces
+        std::size_t row = 0;
+        for (const std::string& name : linear_names) {
+          FieldArray& f = p.field(name);
+          for (int c2 = 0; c2 < f.components; ++c2, ++row) f.data[i * f.components + c2] = child_linear[out * width + row];
+        }
+      }
       if (refined_at) refined_at[i] = static_cast<double>(options.step);
       p.level[i] = p.level[a] + 1;
       p.origin[i] = p.id[a];
@@ -114,6 +177,12 @@ const Schema& refinement_schema() {
              "copy the parent's velocity (conserves momentum, angular momentum and kinetic energy exactly; the "
              "paper's choice) or interpolate it at each child's position (does not conserve them)")
         .optional("copy");
+    s.choice("child_stress", {"linear", "copy"},
+             "how children get the parent's stress and density: reconstructed linearly at each child's position "
+             "from the parent's neighbourhood (exact for a linear field; the family's mean is the parent's) or "
+             "copied (stress) and Shepard-interpolated (density); a copy leaves a loaded, bent body with an "
+             "eigenstrain it keeps after unloading")
+        .optional("linear");
     return s;
   }();
   return s;
@@ -136,6 +205,7 @@ class Refinement : public Module {
     min_mass_ = params.real("min_mass");
     every_ = params.integer("every");
     options_.velocity = params.string("child_velocity") == "copy" ? ChildVelocity::copy : ChildVelocity::interpolate;
+    options_.stress = params.string("child_stress") == "linear" ? ChildStress::linear : ChildStress::copy;
   }
 
   void declare(ModuleDeclaration& d) override {
@@ -191,7 +261,8 @@ class Refinement : public Module {
     }
     // What the split does to the kinetic energy, measured: zero with copied velocities.
     const double before = kinetic_energy(p, parents);
-    const std::size_t made = split_particles(p, parents, *pattern_, *sim.kernel(), sim.neighbours, {options_.velocity, sim.step});
+    const std::size_t made = split_particles(p, parents, *pattern_, *sim.kernel(), sim.neighbours,
+                                             {options_.velocity, sim.step, options_.stress});
     std::vector<std::size_t> children(made);
     for (std::size_t k = 0; k < made; ++k) children[k] = p.size() - made + k;  // appended last, kept last
     kinetic_energy_change_ += kinetic_energy(p, children) - before;
