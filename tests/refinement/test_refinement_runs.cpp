@@ -1,6 +1,7 @@
 // Whole runs with [Refinement], through the adaptsph executable: the spinning plate (2D) and block
-// (3D) of decks/, half of which is split at the first step, and the errors a deck with a wrong
-// refinement set-up gets before anything runs.
+// (3D) of decks/, half of which is split at the first step, a stretched block split under load
+// and brought to rest, and the errors a deck with a wrong refinement set-up gets before anything
+// runs.
 #include "../support/deck_run.hpp"
 
 #include <gtest/gtest.h>
@@ -83,6 +84,29 @@ std::string write_deck(const std::string& name, const std::string& from,
 TEST(RefinementRun, SplitsTheRightHalfOnceAndConserves2D) { check_spinning_run("spinning-refined.deck", 2, 800, 400); }
 TEST(RefinementRun, SplitsTheRightHalfOnceAndConserves3D) {
   check_spinning_run("spinning-refined-3d.deck", 3, 250, 125);
+}
+
+// An elastic block split at the peak of a stretch and then brought to rest: back at its initial
+// shape and unloaded it has no stress, so the mean von Mises stress at rest is what the split
+// locked in. Measured, as fractions of the peak (0.32 MPa): 1.0e-3 without refinement (the
+// discretisation's own), 2.8e-3 with the children's stress and density reconstructed linearly,
+// 2.3e-2 with them copied (each child keeps its parent's centre's strain). The bound, 1e-2 of the
+// peak, lies between the two with a margin of 3.6 and 2.3.
+double residual_over_peak(const std::string& tag, const std::string& args) {
+  DeckRun r = run_deck(kDecks + "stretched-block.deck", tag, args);
+  EXPECT_EQ(r.status, 0) << r.log;
+  Table t = read_csv(r.out / "history.csv");
+  auto peak = t.column("max_von_mises");
+  const double residual = t.column("mean:von_mises:block").back() / *std::max_element(peak.begin(), peak.end());
+  std::printf("[measured] %s: mean von Mises at rest / peak = %.2e\n", tag.c_str(), residual);
+  return residual;
+}
+
+TEST(RefinementRun, ALoadedBlockSplitAtPeakStressComesBackToRestWithoutStress) {
+  EXPECT_LT(residual_over_peak("stretched-uniform", "refine_at=1"), 1e-2);
+  EXPECT_LT(residual_over_peak("stretched-linear", ""), 1e-2);
+  EXPECT_GT(residual_over_peak("stretched-copy", "Refinement/child_stress=copy"), 1e-2)
+      << "the copied state is expected to lock stress in; if it no longer does, the bound above tests nothing";
 }
 
 TEST(RefinementRun, AHigherMaxLevelSplitsTheChildrenAgain) {
