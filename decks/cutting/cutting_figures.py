@@ -17,6 +17,8 @@ import os
 import sys
 
 from paraview import simple as pv
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "plot"))
+from paraview_view import white  # noqa: E402
 
 SIZE = (1400, 760)
 RHO0 = 7700.0   # kg/m^3, orthogonal-cutting.deck
@@ -24,15 +26,6 @@ RHO0 = 7700.0   # kg/m^3, orthogonal-cutting.deck
 
 def nearest(values, t):
     return min(values, key=lambda v: abs(v - t))
-
-
-def white(view):
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
 
 
 def picture(out, array, title, png, time_us=None, unit_scale=1.0, label=None, value_range=None):

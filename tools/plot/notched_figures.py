@@ -28,6 +28,7 @@ a top displacement of 1 um); it is linear, so it is scaled to the runs' grip dis
 import os
 import subprocess
 import sys
+from paraview_view import white
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -101,15 +102,6 @@ def font(display, *prefixes):
         for p in prefixes:
             setattr(display, p + "FontFamily", "File")
             setattr(display, p + "FontFile", FONT_FILE)
-
-
-def white(view):
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
 
 
 def text(view, string, location, size=FONT, bold=False):

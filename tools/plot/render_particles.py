@@ -12,6 +12,8 @@ import sys
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, GetScalarBar,
                              PVDReader, ResetCamera, SaveScreenshot, Show)
 
+from paraview_view import white
+
 
 def main(argv):
     if len(argv) < 3:
@@ -26,12 +28,7 @@ def main(argv):
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [1600, 560]
     view.ViewTime = last
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
+    white(view)
     shown = Show(reader, view)
     shown.SetRepresentationType("Points")
     shown.PointSize = point_size

@@ -18,6 +18,8 @@ import sys
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction,
                              GetScalarBar, PVDReader, SaveScreenshot, Show, Text, Threshold)
 
+from paraview_view import white
+
 
 def nearest_time(reader, t):
     times = list(reader.TimestepValues) if hasattr(reader.TimestepValues, "__len__") else [reader.TimestepValues]
@@ -38,12 +40,7 @@ def main(argv):
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [1200, 1300]
     view.ViewTime = shown_time
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
+    white(view)
 
     # Each refinement level as spheres of its own spacing dx 2^-level (points drawn as spheres keep
     # the depth order, so the top layer hides the ones below it). The camera shows `extent` metres
