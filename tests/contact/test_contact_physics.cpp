@@ -351,12 +351,13 @@ TEST(TorusMembrane, FallsFreelyIsStoppedAndRebounds) {
 //     contact loads the membrane before its bending does (at 1 mm and in this run alike).
 //   - The energy (membrane, contact, torus, the damping's and contact's work) departs from E0 by at
 //     most 5 % of E0 more than the uniform run's does. The uniform run has an SPH excursion of its
-//     own (measured 11.9 %: the internal energy is not exactly the stored elastic energy while the
-//     membrane deforms), the adaptive one 15.3 % (the margin was set after seeing these); before
-//     distances were counted from each particle's surface, the first splits under the torus took
-//     the energy to 3.3 E0.
+//     own (measured 12.0 %: the internal energy is not exactly the stored elastic energy while the
+//     membrane deforms), the adaptive one 11.8 % (15.3 % with child_stress = copy; the margin was
+//     set after seeing these); before distances were counted from each particle's surface, the
+//     first splits under the torus took the energy to 3.3 E0. At 4.5 ms the adaptive run still
+//     holds +6.1 % of E0 against +1.4 %: the stress the splits leave (docs/dynamic-scenes.md).
 //   - The torus is thrown back up at more than 0.3 of its impact speed (measured: uniform 0.65 m/s,
-//     adaptive 0.57 m/s).
+//     adaptive 0.60 m/s).
 TEST(TorusMembraneAdaptive, RefinesTheFootprintFirstAndKeepsTheEnergy) {
   const double dx = 1.5e-3, parent_mass = 1000 * dx * dx * dx;
   const std::string children = "mass<" + std::to_string(parent_mass / 2);
