@@ -160,7 +160,7 @@ TEST(Notched, YieldStartsAtTheRootsAtTheFiniteElementOnset) {
 // newcomer runs it: it refines, ends with the summary against FE and the run's size, and writes
 // its picture. The peak von Mises stress is that of notched_vs_fe's adaptive case at the same grip
 // displacement, which that test checks (Kvm within 5 %); here the value printed must be within
-// 10 % of the printed FE reference (measured -6.2 %: Kvm -1.2 % and sigma_net -5.1 %).
+// 10 % of the printed FE reference (measured -7.0 %; -6.2 % with child_stress = copy: Kvm -1.2 % and sigma_net -5.1 %).
 TEST(Notched, TheQuickStartRefinesReportsAgainstFiniteElementsAndDrawsItsPicture) {
   DeckRun r = run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/quickstart.deck", "quickstart");
   ASSERT_EQ(r.status, 0) << r.log;
