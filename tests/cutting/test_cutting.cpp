@@ -75,16 +75,13 @@ DeckRun* OrthogonalCutting::run_ = nullptr;
 Table* OrthogonalCutting::history_ = nullptr;
 
 TEST_F(OrthogonalCutting, ChipForceEnergyAndAdaptivity) {
-  auto check = [](const char* property, auto f) {
-    SCOPED_TRACE(property);  // a failure names the property it belongs to
-    f();
-  };
-  check("a continuous chip carries the removed layer away", [&] { chip(); });
-  check("steady cutting force in the band of the classical theory", [&] { force(); });
-  check("the tool's work is accounted for", [&] { energy(); });
-  check("no time-step collapse", [&] { stability(); });
-  check("refinement at the cutting edge", [&] { refinement(); });
-  check("coarsening behind the tool", [&] { coarsening(); });
+  using adaptsph::testing::check_property;
+  check_property("a continuous chip carries the removed layer away", [&] { chip(); });
+  check_property("steady cutting force in the band of the classical theory", [&] { force(); });
+  check_property("the tool's work is accounted for", [&] { energy(); });
+  check_property("no time-step collapse", [&] { stability(); });
+  check_property("refinement at the cutting edge", [&] { refinement(); });
+  check_property("coarsening behind the tool", [&] { coarsening(); });
 }
 
 // The chip group is the layer above the parting band, (height - cut line - half the band) thick.

@@ -21,6 +21,14 @@
 
 namespace adaptsph::testing {
 
+// One property of a test that reads a single run: a failure inside `f` names the property, so one
+// test can check several properties of the run it shares.
+template <class F>
+void check_property(const char* property, F f) {
+  SCOPED_TRACE(property);
+  f();
+}
+
 struct DeckRun {
   int status = -1;
   std::string log;

@@ -62,16 +62,13 @@ DeckRun* TaylorBar::run_ = nullptr;
 Table* TaylorBar::history_ = nullptr;
 
 TEST_F(TaylorBar, ImpactOnARigidWall) {
-  auto check = [](const char* property, auto f) {
-    SCOPED_TRACE(property);  // a failure names the property it belongs to
-    f();
-  };
-  check("shape", [&] { shape(); });
-  check("Taylor's dynamic flow stress in the Johnson-Cook range", [&] { dynamic_flow_stress(); });
-  check("momentum against the wall's impulse", [&] { momentum(); });
-  check("energy accounted for", [&] { energy(); });
-  check("penetration", [&] { penetration(); });
-  check("adiabatic heating", [&] { heating(); });
+  using adaptsph::testing::check_property;
+  check_property("shape", [&] { shape(); });
+  check_property("Taylor's dynamic flow stress in the Johnson-Cook range", [&] { dynamic_flow_stress(); });
+  check_property("momentum against the wall's impulse", [&] { momentum(); });
+  check_property("energy accounted for", [&] { energy(); });
+  check_property("penetration", [&] { penetration(); });
+  check_property("adiabatic heating", [&] { heating(); });
 }
 
 double final_length(const Table& h) {

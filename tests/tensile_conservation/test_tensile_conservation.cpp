@@ -152,11 +152,8 @@ void family_coarsening_gives_the_lattice_back_as_in_fig6() {
 // One test for the checks of the two runs: CTest runs each test in a process of its own, and
 // separate tests would each run the decks again.
 TEST(TensileConservation, ThroughRefinementAndCoarseningAsInFigs5bAnd6) {
-  auto check = [](const char* property, auto f) {
-    SCOPED_TRACE(property);  // a failure names the property it belongs to
-    f();
-  };
-  check("mass, momentum and kinetic energy", mass_momentum_and_kinetic_energy_through_refinement_and_coarsening);
-  check("families keep their kinetic energy (Fig. 5b)", families_keep_their_kinetic_energy_as_in_fig5b);
-  check("family coarsening gives the lattice back (Fig. 6)", family_coarsening_gives_the_lattice_back_as_in_fig6);
+  using adaptsph::testing::check_property;
+  check_property("mass, momentum and kinetic energy", mass_momentum_and_kinetic_energy_through_refinement_and_coarsening);
+  check_property("families keep their kinetic energy (Fig. 5b)", families_keep_their_kinetic_energy_as_in_fig5b);
+  check_property("family coarsening gives the lattice back (Fig. 6)", family_coarsening_gives_the_lattice_back_as_in_fig6);
 }
