@@ -30,22 +30,14 @@ double merchant_force() {
   return k * kDepth * std::cos(beta - kRake) / (std::sin(phi) * std::cos(phi + beta - kRake));
 }
 
-class OrthogonalCutting : public ::testing::Test {
+class OrthogonalCutting : public adaptsph::testing::SharedDeckRun<OrthogonalCutting> {
+ public:
+  static DeckRun start() {
+    return adaptsph::testing::run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/cutting/orthogonal-cutting.deck",
+                                       "cutting", "travel=1.5mm Outputs/particles/interval=1s Outputs/meshes/interval=1s");
+  }
+
  protected:
-  static void SetUpTestSuite() {
-    run_ = new DeckRun(adaptsph::testing::run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/cutting/orthogonal-cutting.deck",
-                                                   "cutting", "travel=1.5mm Outputs/particles/interval=1s Outputs/meshes/interval=1s"));
-    history_ = new Table(adaptsph::testing::read_csv(run_->out / "history.csv"));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(run_->out);
-    delete history_;
-    delete run_;
-  }
-  void SetUp() override {
-    ASSERT_EQ(run_->status, 0) << run_->log;
-    ASSERT_GT(history_->rows.size(), 50u);
-  }
   static std::vector<double> col(const std::string& c) { return history_->column(c); }
   // The edge's travel at each row (the deck's velocity ramp integrated, as the history writes it).
   static std::vector<double> travel() {
@@ -68,11 +60,7 @@ class OrthogonalCutting : public ::testing::Test {
   void stability();
   void refinement();
   void coarsening();
-  static DeckRun* run_;
-  static Table* history_;
 };
-DeckRun* OrthogonalCutting::run_ = nullptr;
-Table* OrthogonalCutting::history_ = nullptr;
 
 TEST_F(OrthogonalCutting, ChipForceEnergyAndAdaptivity) {
   using adaptsph::testing::check_property;

@@ -92,4 +92,31 @@ inline Table read_csv(const std::filesystem::path& path) {
   return t;
 }
 
+// A test suite whose tests all read one run of a deck, made once for the suite (CTest runs each
+// test in a process of its own, so such a suite holds one test that checks several properties).
+// Derived provides `static DeckRun start()`; every test first checks that the run succeeded and
+// wrote at least `kMinRows` history rows.
+template <class Derived>
+class SharedDeckRun : public ::testing::Test {
+ protected:
+  static constexpr std::size_t kMinRows = 50;
+  static void SetUpTestSuite() {
+    run_ = new DeckRun(Derived::start());
+    history_ = new Table(read_csv(run_->out / "history.csv"));
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(run_->out);
+    delete history_;
+    delete run_;
+    history_ = nullptr;
+    run_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_EQ(run_->status, 0) << run_->log;
+    ASSERT_GT(history_->rows.size(), kMinRows);
+  }
+  static inline DeckRun* run_ = nullptr;
+  static inline Table* history_ = nullptr;
+};
+
 }  // namespace adaptsph::testing

@@ -31,22 +31,14 @@ double flow_stress(double ep, double rate, double T) {
 double taylor_stress(double Lf, double X) { return kRho * kV0 * kV0 * (kL0 - X) / (2 * (kL0 - Lf) * std::log(kL0 / X)); }
 double taylor_ratio(double sigma) { return std::exp(-kRho * kV0 * kV0 / (2 * sigma)); }
 
-class TaylorBar : public ::testing::Test {
+class TaylorBar : public adaptsph::testing::SharedDeckRun<TaylorBar> {
+ public:
+  static DeckRun start() {
+    return adaptsph::testing::run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/taylor-bar/taylor-bar.deck",
+                                       "taylor", "dx=0.8mm");
+  }
+
  protected:
-  static void SetUpTestSuite() {
-    run_ = new DeckRun(adaptsph::testing::run_deck(std::string(ADAPTSPH_SOURCE_DIR) + "/decks/taylor-bar/taylor-bar.deck",
-                                                   "taylor", "dx=0.8mm"));
-    history_ = new Table(adaptsph::testing::read_csv(run_->out / "history.csv"));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(run_->out);
-    delete history_;
-    delete run_;
-  }
-  void SetUp() override {
-    ASSERT_EQ(run_->status, 0) << run_->log;
-    ASSERT_GT(history_->rows.size(), 50u);
-  }
   static double last(const std::string& column) { return history_->column(column).back(); }
   // The checks of the one run; a single test, so that CTest runs the deck once.
   void shape();
@@ -55,11 +47,7 @@ class TaylorBar : public ::testing::Test {
   void energy();
   void penetration();
   void heating();
-  static DeckRun* run_;
-  static Table* history_;
 };
-DeckRun* TaylorBar::run_ = nullptr;
-Table* TaylorBar::history_ = nullptr;
 
 TEST_F(TaylorBar, ImpactOnARigidWall) {
   using adaptsph::testing::check_property;
