@@ -185,6 +185,38 @@ TEST(SpinningBody, ConservesMomentumAngularMomentumAndEnergyOver1000Steps) {
   fs::remove_all(r.out);
 }
 
+// The same plate stretching freely (v = 500/s (x - x_c), no spin) for 12 us, past 0.9 of its kinetic
+// energy turned into internal energy and back: with momentum_correction the pair forces do exactly
+// the work sigma : L, so kinetic + internal energy changes only by the time integration. The stress
+// power is integrated as the trapezoid of the stress at the start and at the end of the step, as the
+// leapfrog's two kicks do the work, which makes it second order: measured 4.7e-4 at cfl 0.3 and
+// 5.5e-5 at 0.1 (ratio 8.5). All of it at the end-of-step stress was first order: 0.49 and 0.16
+// (ratio 3.0). Tolerances: 2e-3 at cfl 0.3, and a ratio above 6 (order 1.6) for the order.
+TEST(StretchingBody, EnergyIsConservedToSecondOrderInTheStep) {
+  double error[2];
+  const char* cfl[2] = {"0.3", "0.1"};
+  for (int k = 0; k < 2; ++k) {
+    RunResult r = run_deck("spinning-body.deck", std::string("stretch") + cfl[k],
+                           std::string("'Conditions/spin/velocity=10 * omega * (x - W/2), 10 * omega * (y - H/2)' "
+                                       "SPH/momentum_correction=true Problem/end_time=12us SPH/cfl=") + cfl[k]);
+    ASSERT_EQ(r.status, 0) << r.log;
+    Table h = read_csv(r.out / "history.csv");
+    const std::vector<double> ke = h.column("kinetic_energy"), ie = h.column("internal_energy");
+    double worst = 0, converted = 0;
+    for (std::size_t i = 0; i < ke.size(); ++i) {
+      worst = std::max(worst, std::fabs((ke[i] + ie[i]) / (ke[0] + ie[0]) - 1));
+      converted = std::max(converted, ie[i] / ke[0]);
+    }
+    error[k] = worst;
+    std::printf("[ stretch  ] cfl %s: %zu rows, largest |E / E0 - 1| %.3e, up to %.2f of E0 internal\n", cfl[k], ke.size(),
+                worst, converted);
+    EXPECT_GT(converted, 0.5);  // the energy really went through the stress
+    fs::remove_all(r.out);
+  }
+  EXPECT_LT(error[0], 2e-3);
+  EXPECT_GT(error[0] / error[1], 6.0);
+}
+
 // The pair loops evaluate each pair once and add it to both particles; each thread adds what it
 // gives particles past its block of rows after the loop. So one and two threads sum in another
 // order: the runs agree to round-off, not bit for bit, and both keep momentum and angular

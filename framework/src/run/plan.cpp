@@ -339,7 +339,7 @@ class PlanBuilder {
     if (needs_neighbours || refinement_ || coarsening_) add_framework_module(make_neighbour_search(*sph_), "framework/neighbour_search");
     if (!material_groups_.empty()) {
       const auto sums = make_pair_sums();
-      add_framework_module(make_continuity(material_groups_, *sph_, sums), "framework/continuity [SPH]");
+      add_framework_module(make_continuity(material_groups_, *sph_, writes_stress, sums), "framework/continuity [SPH]");
       add_framework_module(make_momentum(*sph_, writes_stress, sums), "framework/momentum [SPH]");
     }
   }

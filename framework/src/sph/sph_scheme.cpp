@@ -109,11 +109,13 @@ class NeighbourSearch : public Module {
     std::nth_element(counts.begin(), counts.begin() + counts.size() / 2, counts.end());
     const std::size_t median = counts[counts.size() / 2], needed = D == 2 ? 8 : 20;
     if (median < needed)
-      throw InputError(SourceLocation{}, "the smoothing length is too small for the particle spacing: half the "
-                                         "particles have fewer than " + std::to_string(median + 1) +
-                                         " neighbours inside the kernel support (at least " + std::to_string(needed) +
+      throw InputError(SourceLocation{}, "the smoothing length is too small for the particle spacing, or the bodies "
+                                         "too small for it: half the particles have " +
+                                         (median == 0 ? std::string("no neighbour") : "only " + std::to_string(median) + " neighbours") +
+                                         " inside the kernel support (at least " + std::to_string(needed) +
                                          " are needed in " + std::to_string(D) + "D)",
-                       {"increase 'smoothing_length_factor' of the geometry (1.2 to 1.5 is usual)"});
+                       {"increase 'smoothing_length_factor' of the geometry (1.2 to 1.5 is usual); a body needs a few "
+                        "particles across"});
   }
   long long reorder_every_;
   bool checked_ = false;
@@ -127,8 +129,8 @@ class Continuity : public Module {
  public:
   // `share` keeps each particle's correction C_i = M_i^-T in the kernel_correction field, for the
   // momentum equation to use the very same corrected gradient (momentum_correction).
-  Continuity(std::vector<MaterialGroups> m, bool correct, bool share, std::shared_ptr<PairSums> sums)
-      : materials_(std::move(m)), correct_(correct), share_(correct && share), sums_(std::move(sums)) {}
+  Continuity(std::vector<MaterialGroups> m, bool correct, bool share, bool deviatoric, std::shared_ptr<PairSums> sums)
+      : materials_(std::move(m)), correct_(correct), share_(correct && share), deviatoric_(deviatoric), sums_(std::move(sums)) {}
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
@@ -144,6 +146,9 @@ class Continuity : public Module {
     rate_ = d.writes<Scalar>("density_rate");
     grad_ = d.writes<Tensor>("velocity_gradient");
     if (share_) correction_ = d.writes<Tensor>("kernel_correction");
+    pressure_ = d.reads<Scalar>("pressure");
+    if (deviatoric_) S_ = d.reads<Tensor>("stress");
+    energy_ = d.updates<Scalar>("internal_energy");
   }
 
   void setup(Simulation& sim) override {
@@ -257,8 +262,11 @@ class Continuity : public Module {
       rate[i] = drho;
       Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> Li(grad + i * D * D);
       Li = Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(L);
-      // Bonet-Lok: L M^-1 is exact for linear velocity fields; skip near-singular M (too few neighbours).
-      const bool invertible = correct_ && std::fabs(M.determinant()) > 1e-3 * std::pow(M.norm() / std::sqrt(double(D)), D);
+      // Bonet-Lok: L M^-1 is exact for linear velocity fields; skip an ill-conditioned M (too few
+      // neighbours, or a crushed neighbourhood in an impact): det M below a tenth of (|M| / sqrt D)^D,
+      // an eigenvalue ratio of about 20. Where M^-1 is larger the correction feeds energy in
+      // (docs/stability.md: 1e-3 let a 1 km/s rod impact double its energy, or blow up).
+      const bool invertible = correct_ && std::fabs(M.determinant()) > 0.1 * std::pow(M.norm() / std::sqrt(double(D)), D);
       Eigen::Matrix<double, D, D> Minv = Eigen::Matrix<double, D, D>::Identity();
       if (invertible) {
         Minv = M.inverse();
@@ -268,19 +276,38 @@ class Continuity : public Module {
       if (correction)
         Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>>(correction + i * D * D) = Minv.transpose();
     }
-    // Density is advanced after all rates are known: the gradient above used the old densities.
+    // The stress power of the step is the trapezoid of the stress at its start and at its end on
+    // this step's L, as the kinetic energy's change is the mean of the two kicks' work: the start's
+    // half is added here, before the EOS and strength replace the stress, the end's by the momentum
+    // equation. (All of it at the end's stress is first order: an elastic body gains energy.)
     const double dt = sim.dt;
+    const double* pr = pressure_.in(p);
+    const double* S = deviatoric_ ? S_.in(p) : nullptr;
+    double* energy = energy_.in(p);
+#pragma omp parallel for if (n >= kMinParallelLoop)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* Li = grad + i * D * D;
+      double power = 0.0;
+      for (int a = 0; a < D; ++a) {
+        power -= pr[i] * Li[a * D + a];
+        if (S)
+          for (int b = 0; b < D; ++b) power += S[i * D * D + a * D + b] * Li[a * D + b];
+      }
+      energy[i] += 0.5 * dt * power / rho[i];
+    }
+    // Density is advanced after all rates are known: the gradient above used the old densities.
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) rho[i] += dt * rate[i];
   }
 
   std::vector<MaterialGroups> materials_;
-  bool correct_, share_;
+  bool correct_, share_, deviatoric_;
   std::vector<double> volume_;
   std::shared_ptr<PairSums> sums_;
   FieldReader<Vector> x_, v_;
-  FieldReader<Scalar> m_, h_;
-  FieldWriter<Scalar> rho_, rate_;
+  FieldReader<Scalar> m_, h_, pressure_;
+  FieldReader<Tensor> S_;
+  FieldWriter<Scalar> rho_, rate_, energy_;
   FieldWriter<Tensor> grad_, correction_;
 };
 
@@ -415,7 +442,7 @@ class Momentum : public Module {
         sig = s * Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(correction + i * D * D) * inv_rho2;
       else
         sig = s * inv_rho2;
-      energy[i] += dt * power / rho[i];
+      energy[i] += 0.5 * dt * power / rho[i];  // the end's half of the trapezoid (Continuity adds the start's)
       if (eps_ > 0) {
         spacing_[i] = std::pow(m[i] / rho[i], 1.0 / D);  // the particle spacing dp of f = W(r) / W(dp)
         // Gray, Monaghan & Swift (2001): repulsion against tensile principal stresses only.
@@ -555,9 +582,10 @@ std::unique_ptr<Module> make_neighbour_search(const Params& sph) {
   return std::make_unique<NeighbourSearch>(sph.integer("reorder_every"));
 }
 std::shared_ptr<PairSums> make_pair_sums() { return std::make_shared<PairSums>(); }
-std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph, std::shared_ptr<PairSums> sums) {
+std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> m, const Params& sph, bool deviatoric,
+                                        std::shared_ptr<PairSums> sums) {
   return std::make_unique<Continuity>(std::move(m), sph.boolean("gradient_correction"), sph.boolean("momentum_correction"),
-                                      std::move(sums));
+                                      deviatoric, std::move(sums));
 }
 std::unique_ptr<Module> make_momentum(const Params& sph, bool deviatoric, std::shared_ptr<PairSums> sums) {
   return std::make_unique<Momentum>(sph, deviatoric, std::move(sums));

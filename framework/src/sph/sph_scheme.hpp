@@ -25,9 +25,10 @@ std::shared_ptr<PairSums> make_pair_sums();
 /// Brings the neighbour list up to date (stage neighbour_search), storing the particles in cell
 /// order first at the start and every [SPH] reorder_every steps.
 std::unique_ptr<Module> make_neighbour_search(const Params& sph);
-/// Continuity and velocity gradient (stage density); checks every particle has one material.
+/// Continuity and velocity gradient (stage density), and the start-of-step half of the stress power
+/// (with_deviatoric_stress: the stress field takes part); checks every particle has one material.
 std::unique_ptr<Module> make_continuity(std::vector<MaterialGroups> materials, const Params& sph,
-                                        std::shared_ptr<PairSums> sums);
+                                        bool with_deviatoric_stress, std::shared_ptr<PairSums> sums);
 /// Momentum equation and the CFL time step (stage acceleration).
 std::unique_ptr<Module> make_momentum(const Params& sph, bool with_deviatoric_stress, std::shared_ptr<PairSums> sums);
 
