@@ -52,6 +52,12 @@ const Schema& sph_schema() {
               "the pair forces do exactly the work sigma : L and energy is conserved (recommended for elastic "
               "vibration and bending: without it the corrected gradient feeds energy in)")
         .optional("false");
+    s.choice("momentum_form", {"density_weighted", "paper"},
+             "the pair term of the momentum equation: density_weighted (sigma_i + sigma_j) / (rho_i rho_j), whose "
+             "work is exactly the stress power of the velocity gradient (sum_j V_j ...), so energy is kept across "
+             "density contrasts; paper: eq. 3's sigma_i / rho_i^2 + sigma_j / rho_j^2, which across a contrast of "
+             "1:2 already gains 10 % energy (docs/stability.md); both conserve momentum")
+        .optional("density_weighted");
     s.real("hourglass_control", dim::none,
            "hourglass control factor zeta: a viscosity zeta rho c h on the part of each pair's velocity difference "
            "that the velocity gradients do not explain, against zero-energy modes (recommended 0.3 for elastic "
@@ -322,6 +328,7 @@ class Momentum : public Module {
         eps_(sph.real("artificial_stress")),
         n_(sph.real("artificial_stress_exponent")),
         hourglass_(sph.real("hourglass_control")),
+        weighted_(sph.string("momentum_form") == "density_weighted"),
         correct_(sph.boolean("gradient_correction") && sph.boolean("momentum_correction")),
         deviatoric_(deviatoric),
         sums_(std::move(sums)) {}
@@ -417,7 +424,8 @@ class Momentum : public Module {
     double* energy = energy_.in(p);
     const double dt = sim.dt;
 
-    // sigma_i / rho_i^2 and the artificial stress R_i per particle, once.
+    // sigma_i w_i and the artificial stress R_i w_i per particle, once: w_i = 1 for the density-weighted
+    // pair term (sigma_i + sigma_j) / (rho_i rho_j), 1 / rho_i^2 for eq. 3's.
     sigma_.assign(n * D * D, 0.0);
     // momentum_correction: the same corrected kernel gradient C_i grad W, C_i = M_i^-T, as the velocity
     // gradient (continuity computed it); then the work of the pair forces is exactly sigma : L and
@@ -433,7 +441,7 @@ class Momentum : public Module {
       if (S)
         for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) s(a, b) += S[i * D * D + a * D + b];
-      const double inv_rho2 = 1.0 / (rho[i] * rho[i]);
+      const double inv_rho2 = weighted_ ? 1.0 : 1.0 / (rho[i] * rho[i]);
       double power = 0.0;  // sigma : L, the stress power per unit volume
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b) power += s(a, b) * L[i * D * D + a * D + b];
@@ -467,9 +475,9 @@ class Momentum : public Module {
     const double* artificial = artificial_.data();
     const double* spacing = spacing_.data();
     // The terms a deck switches off are compiled out of the pair loop.
-    auto pairs = [&](auto viscous_on, auto stress_on, auto hourglass_on) {
+    auto pairs = [&](auto viscous_on, auto stress_on, auto hourglass_on, auto weighted_on) {
       constexpr bool kViscous = decltype(viscous_on)::value, kStress = decltype(stress_on)::value;
-      constexpr bool kHourglass = decltype(hourglass_on)::value;
+      constexpr bool kHourglass = decltype(hourglass_on)::value, kWeighted = decltype(weighted_on)::value;
       sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
         double own[kWidth] = {};
         // Particle i's numbers in locals: the stores below go through double*, which could alias them.
@@ -528,14 +536,15 @@ class Momentum : public Module {
           }
           const double* sigma_j = sigma + j * D * D;
           const double mjF = m[j] * F, miF = mi * F;
+          const double g = kWeighted ? 1.0 / (rhoi * rho[j]) : 1.0;  // the stress terms' pair weight
           for (int a = 0; a < D; ++a) {
             double t = 0.0;
             for (int b = 0; b < D; ++b) {
               double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
               if constexpr (kStress) T += fn * (artificial[i * D * D + a * D + b] + artificial[j * D * D + a * D + b]);
-              if (a == b) T -= visc;
               t += T * dx[b];
             }
+            t = g * t - visc * dx[a];
             own[a] += mjF * t;
             other[a] -= miF * t;
           }
@@ -549,7 +558,9 @@ class Momentum : public Module {
       });
     };
     auto with = [](bool on, auto&& next) { on ? next(std::true_type{}) : next(std::false_type{}); };
-    with(viscous, [&](auto V) { with(eps > 0, [&](auto S) { with(hourglass > 0, [&](auto H) { pairs(V, S, H); }); }); });
+    with(viscous, [&](auto V) {
+      with(eps > 0, [&](auto S) { with(hourglass > 0, [&](auto H) { with(weighted_, [&](auto W) { pairs(V, S, H, W); }); }); });
+    });
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       const double* record = sums_->record(i);
@@ -564,6 +575,7 @@ class Momentum : public Module {
 
   double cfl_, alpha_, beta_, eps_, n_;
   double hourglass_;
+  bool weighted_;  // momentum_form = density_weighted
   bool correct_, deviatoric_;
   std::shared_ptr<PairSums> sums_;
   std::vector<double> sigma_, artificial_, spacing_;
