@@ -25,6 +25,7 @@ ADAPTSPH_API std::filesystem::path checkpoint_path(const std::filesystem::path& 
 /// What the run loop keeps besides the Simulation and the modules.
 struct RunCounters {
   double first_dt = 0.0;  ///< the first step's dt, against which a collapsing step is judged
+  double start_speed = 0.0;  ///< the fastest |v| + c at the start, against which a runaway particle is judged
 };
 
 /// Every setting that decides the state's meaning, "Block/key" -> its value as text (the

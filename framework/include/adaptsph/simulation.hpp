@@ -20,6 +20,7 @@ struct ADAPTSPH_API ProblemSettings {
   int dimension = 3;
   double end_time = 0.0;
   long long max_steps = 0;
+  double speed_limit = 0.0;  ///< 0: 10 times the fastest |v| + c at the start
   std::string name;
   std::filesystem::path output_directory;
   std::filesystem::path deck_directory;  ///< relative file names in the deck are resolved here

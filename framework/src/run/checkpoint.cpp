@@ -232,6 +232,8 @@ std::map<std::string, std::string> plan_settings(const Plan& plan) {
   std::snprintf(buf, sizeof buf, "%.17g", plan.settings.end_time);
   out["Problem/end_time"] = buf;
   out["Problem/max_steps"] = std::to_string(plan.settings.max_steps);
+  std::snprintf(buf, sizeof buf, "%.17g", plan.settings.speed_limit);
+  out["Problem/speed_limit"] = buf;
   out["Problem/output_directory"] = plan.settings.output_directory.string();
   for (const auto& m : plan.modules) add_block(out, m.params, plan.variables);
   for (const auto& p : plan.framework_block_params()) add_block(out, p, plan.variables);
@@ -239,7 +241,7 @@ std::map<std::string, std::string> plan_settings(const Plan& plan) {
 }
 
 bool safe_to_change_on_restart(const std::string& setting) {
-  return setting == "Problem/end_time" || setting == "Problem/max_steps" ||
+  return setting == "Problem/end_time" || setting == "Problem/max_steps" || setting == "Problem/speed_limit" ||
          setting.rfind("Outputs/", 0) == 0;
 }
 
@@ -334,6 +336,7 @@ void StateImage::capture(const Plan& plan, const Simulation& sim, const RunCount
     root.write("dt", sim.dt);
     root.write("step", static_cast<std::int64_t>(sim.step));
     root.write("first_dt", counters.first_dt);
+    root.write("start_speed", counters.start_speed);
     root.write("dimension", static_cast<std::int64_t>(sim.dimension()));
     // Hashed once: the libraries a run has loaded do not change during it.
     static const std::string build = build_fingerprint();
@@ -503,6 +506,7 @@ void Checkpoint::restore(Plan& plan, Simulation& sim, RunCounters& counters) con
   sim.step = step_;
   sim.dt = root.real("dt");
   counters.first_dt = root.real("first_dt");
+  counters.start_speed = root.has("start_speed") ? root.real("start_speed") : 0.0;  // 0: judged from the restored state
 
   Particles& p = sim.particles;
   {

@@ -46,6 +46,12 @@ const Schema& framework_schema(const std::string& block) {
     s.integer("dimension", "spatial dimension of the problem: 2 or 3").at_least(2).at_most(3);
     s.real("end_time", dim::time, "simulated time at which the run ends").above(0);
     s.integer("max_steps", "the run also stops after this many steps").optional("1e9").at_least(1);
+    s.real("speed_limit", dim::velocity,
+           "the run stops as unstable when a particle moves faster than this (default: 10 times the fastest "
+           "|v| + c of any particle at the start, c its sound speed): a blow-up is caught while it is still "
+           "finite")
+        .optional()
+        .above(0);
     s.string("name", "name of the run (default: the deck file's name)").optional();
     s.string("output_directory", "where output goes (default: <name>-output in the working directory)").optional();
     return s;

@@ -160,6 +160,7 @@ class PlanBuilder {
     if (p.has("dimension")) s.dimension = static_cast<int>(p.integer("dimension"));
     if (p.has("end_time")) s.end_time = p.real("end_time");
     if (p.has("max_steps")) s.max_steps = p.integer("max_steps");
+    if (p.has("speed_limit")) s.speed_limit = p.real("speed_limit");
     s.name = p.has("name") ? p.string("name") : fs::path(deck_.main_file).stem().string();
     s.output_directory = p.has("output_directory") ? fs::path(p.string("output_directory")) : fs::path(s.name + "-output");
   }

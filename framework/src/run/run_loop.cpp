@@ -42,6 +42,42 @@ void check_finite(const Simulation& sim) {
   }
 }
 
+// The fastest signal at the start: |v| + c of any particle (c where a material gives it).
+double fastest_signal(const Particles& p) {
+  const FieldArray& v = p.field("velocity");
+  const FieldArray* c = p.has_field("sound_speed") ? &p.field("sound_speed") : nullptr;
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double s2 = 0.0;
+    for (int k = 0; k < v.components; ++k) s2 += v.at(i)[k] * v.at(i)[k];
+    fastest = std::max(fastest, std::sqrt(s2) + (c ? c->at(i)[0] : 0.0));
+  }
+  return fastest;
+}
+
+// Stops the run at the first particle faster than the speed limit: an instability (a time step past
+// the stable one, an ill-conditioned correction, a contact too soft for the impact) grows the
+// energy exponentially, and this catches it while the state is still finite and the outputs mean
+// something.
+void check_speed(const Simulation& sim, double limit, const std::string& why) {
+  if (!(limit > 0.0)) return;
+  const Particles& p = sim.particles;
+  const FieldArray& v = p.field("velocity");
+  const double limit2 = limit * limit;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double s2 = 0.0;
+    for (int k = 0; k < v.components; ++k) s2 += v.at(i)[k] * v.at(i)[k];
+    if (s2 > limit2) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.4g m/s", std::sqrt(s2));
+      throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": particle id " +
+                     std::to_string(p.id[i]) + " moves at " + buf + ", faster than the speed limit " + why +
+                     "; the run is unstable, its energy growing without bound (reduce the time step, or see "
+                     "docs/stability.md for the settings that hold), or set [Problem] speed_limit");
+    }
+  }
+}
+
 // The smallest step any module allows now. Throws when none sets a limit, or when the step has
 // collapsed to a millionth of the first (`first_dt`, 0 before the first step): the state is
 // blowing up.
@@ -163,6 +199,19 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
       run_part(StepPart::record);
       write_requested_checkpoint();
     }
+    if (counters.start_speed == 0.0) counters.start_speed = fastest_signal(sim.particles);
+    double speed_limit = plan.settings.speed_limit;
+    std::string speed_why;
+    {
+      char buf[128];
+      if (speed_limit > 0.0) {
+        std::snprintf(buf, sizeof buf, "%.4g m/s ([Problem] speed_limit)", speed_limit);
+      } else {
+        speed_limit = 10.0 * counters.start_speed;
+        std::snprintf(buf, sizeof buf, "%.4g m/s (10 times the fastest |v| + c at the start)", speed_limit);
+      }
+      speed_why = buf;
+    }
     const double end = plan.settings.end_time;
     double& first_dt = counters.first_dt;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
@@ -182,6 +231,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
       sim.time += sim.dt;
       ++sim.step;
       check_finite(sim);
+      check_speed(sim, speed_limit, speed_why);
       run_part(StepPart::adapt);
       if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
       run_part(StepPart::record);
