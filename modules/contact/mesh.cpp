@@ -473,10 +473,12 @@ std::size_t ContactMesh::find(const Vec3& p, double range, std::vector<SurfaceCo
       sc.normal = normals_[c.triangle];
       sc.behind = signed_distance < 0;
       sc.distance = std::max(signed_distance, 0.0);
+      sc.depth = std::max(-signed_distance, 0.0);
     } else {
       sc.behind = c.distance <= tolerance_ || dot(offset, pseudo_normal) < 0;
       sc.normal = sc.behind ? pseudo_normal : (1.0 / c.distance) * offset;
       sc.distance = sc.behind ? 0.0 : c.distance;
+      sc.depth = sc.behind ? c.distance : 0.0;
     }
     any_front = any_front || !sc.behind;
     out.push_back(sc);

@@ -123,6 +123,7 @@ struct SurfaceContact {
   double distance;
   std::int32_t triangle;
   bool behind;
+  double depth = 0.0;  ///< behind: how far behind the surface the point is
 };
 
 /// A mesh prepared for contact: normals, the triangles around each edge and vertex, a BVH.

@@ -24,7 +24,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 
 namespace adaptsph::contact {
@@ -84,6 +86,8 @@ class PenaltyMesh : public Module {
 
   void run(Stage, Simulation& sim) override {
     if (meshes_.empty()) resolve(sim);
+    through_ = -1;
+    deep_now_.clear();
     Particles& p = sim.particles;
     const std::size_t n = p.size();
     const int D = dim_;
@@ -117,6 +121,27 @@ class PenaltyMesh : public Module {
           const Vec3 xi{x[i * D], x[i * D + 1], D == 3 ? x[i * D + 2] : 0.0};
           mesh.find(body.to_body(xi), k.R - k.offset, found);
           if (found.empty()) continue;
+          // More than half the range behind the surface, and a tenth of the range deeper than when
+          // it first got there: the contact's whole force has not stopped the particle, and soon
+          // the contact will not see it. (A child a split put behind the surface is pushed out,
+          // and one whose motion is prescribed along the surface stays where it is: neither counts.)
+          for (const SurfaceContact& sc : found)
+            if (sc.behind && sc.depth > 0.5 * k.R) {
+#pragma omp critical(adaptsph_contact_through)
+              {
+                const auto key = std::make_pair(p.id[i], b);
+                const auto before = deep_.find(key);
+                const double entered = before != deep_.end() ? before->second : sc.depth;
+                deep_now_[key] = entered;
+                if (sc.depth > entered + 0.1 * k.R &&
+                    (through_ < 0 || p.id[i] < p.id[static_cast<std::size_t>(through_)])) {
+                  through_ = static_cast<long long>(i);
+                  through_body_ = b;
+                  through_depth_ = sc.depth;
+                  through_R_ = k.R;
+                }
+              }
+            }
           const Vec3 vi{v[i * D], v[i * D + 1], D == 3 ? v[i * D + 2] : 0.0};
           const Vec3 vrel = vi - body.velocity_at(xi);
           Vec3 f{0.0, 0.0, 0.0};
@@ -168,6 +193,16 @@ class PenaltyMesh : public Module {
       }
       body.contact_force = body.contact_force + F;
       body.contact_torque = body.contact_torque + T;
+    }
+    deep_.swap(deep_now_);
+    if (through_ >= 0) {
+      const std::size_t i = static_cast<std::size_t>(through_);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%.3g m behind the surface and going deeper, more than half the range R = %.3g m",
+                    through_depth_, through_R_);
+      throw RunError("[" + block_ + "] step " + std::to_string(sim.step) + ": particle id " + std::to_string(p.id[i]) +
+                     " is going through body '" + body_names_[through_body_] + "' (" + buf +
+                     "): the contact is too soft for this impact; raise psi (the force at the surface), or the range");
     }
     dissipated_ += dissipation * sim.dt;
     publish(sim, contacts, min_distance, min_fraction, potential);
@@ -271,6 +306,12 @@ class PenaltyMesh : public Module {
   std::vector<Vec3> force_;
   std::vector<double> potential_, dissipation_, nearest_, nearest_fraction_;
   std::vector<int> count_;
+  long long through_ = -1;  // a particle going through a body, when one is
+  // (particle id, body) -> the depth at which a particle first got more than R / 2 behind a
+  // surface, for the particles there at the last evaluation, and at this one.
+  std::map<std::pair<std::int64_t, std::size_t>, double> deep_, deep_now_;
+  std::size_t through_body_ = 0;
+  double through_depth_ = 0.0, through_R_ = 0.0;
   FieldReader<Vector> position_, velocity_;
   FieldReader<Scalar> mass_;
   FieldWriter<Vector> acceleration_;
