@@ -39,6 +39,7 @@ add_subdirectory(taylor_bar)   # Taylor bar impact, 3D: Johnson-Cook, heating, p
 add_subdirectory(notched)    # FE reference of the notched specimen: Gmsh + CalculiX (label: physics)
 add_subdirectory(output)     # output/picture: PNG files, colours, refined rims, input errors
 add_subdirectory(cutting)
+add_subdirectory(extremes)   # the stability suite: the ends of each axis, none may end wrong (label: extremes)
 add_subdirectory(checkpoint) # a checkpoint read with h5py, as docs/checkpoint.md shows
 add_subdirectory(study)      # adaptsph study: its file, measures, extrapolation; studies run as a user does (label: physics)
 add_subdirectory(fuzz)       # libFuzzer target for the deck parser

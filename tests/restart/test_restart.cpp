@@ -490,12 +490,15 @@ TEST_F(BadCheckpoint, AnotherBuild) {
 
 // The adaptive scene started through the shell, stopped by SIGTERM once its progress shows a step
 // past the first: exit 143, "Stopping at step S", the checkpoint of step S; restarted from the
-// directory it ends as an uninterrupted run does, byte for byte.
+// directory it ends as an uninterrupted run does, byte for byte. The run is the scene's whole end
+// time, about 5 000 steps and 2-3 s: the progress shows a line at each 5 % of it, at most one a
+// second, so a run of about a second shows none before its last.
 TEST(Signal, SigtermStopsWithACheckpointThatContinues) {
   Scratch dir;
   const fs::path whole = dir / "whole", stopped = dir / "stopped", log = dir / "stopped.log";
   const std::string deck = kDecks + "tensile-conservation/tensile-conservation.deck";
-  const std::string args = kOutputs + " Problem/max_steps=2000";
+  const long long steps = 6000;
+  const std::string args = kOutputs + " Problem/max_steps=" + std::to_string(steps);
   RunResult reference = adaptsph(deck, whole, args);
   ASSERT_EQ(reference.status, 0) << reference.log;
 
@@ -531,9 +534,9 @@ TEST(Signal, SigtermStopsWithACheckpointThatContinues) {
   ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(Stopping at step ([0-9]+), t = .* signal 15 received)")))
       << text;
   const long long step = std::stoll(m[1]);
-  std::printf("[ measured ] stopped at step %lld of 2000\n", step);
+  std::printf("[ measured ] stopped at step %lld of at most %lld\n", step, steps);
   EXPECT_GT(step, 0);
-  EXPECT_LT(step, 2000);
+  EXPECT_LT(step, steps);
   EXPECT_TRUE(fs::exists(stopped / checkpoint_name(step))) << text;
 
   RunResult rest = adaptsph(deck, stopped, args + " --restart " + shell_quote(stopped.string()));
