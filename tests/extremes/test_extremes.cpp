@@ -112,6 +112,7 @@ Result classify(const Case& c, const DeckRun& r) {
   const Table h = read_csv(history);
   if (h.rows.empty()) return res;
   res.steps = h.at(h.rows.size() - 1, "step");
+  if (res.outcome == Outcome::stopped) return res;  // its last row is the state that failed
   for (const auto& row : h.rows)
     for (double x : row)
       if (!std::isfinite(x)) {
@@ -275,11 +276,13 @@ TEST(Extremes, Material) {
   cases.push_back({"nu=0.5", &kFreeBlock, "nu=0.5", false, Outcome::refused});
   // Two blocks of density ratio 1:contrast colliding through the pair forces. With eq. 3's
   // sigma / rho^2 form (momentum_form = paper) the pair forces' work is not the stress power across
-  // the interface: 10 % energy gained at 1:2, a blow-up at 1:10, 310 E0 at 1:100.
+  // the interface: 10 % energy gained at 1:2, a blow-up at 1:10, 310 E0 at 1:100; it is refused above 1:3.
   for (const char* contrast : {"0.1", "1", "2", "10", "100"}) {
     const std::string k = contrast;
+    const bool refused = k == "10" || k == "100" || k == "0.1";
     cases.push_back({"density 1:" + k, &kBimaterial, "contrast=" + k, k == "2" || k == "0.1"});
-    cases.push_back({"density 1:" + k + ", paper's eq. 3", &kBimaterial, "contrast=" + k + " SPH/momentum_form=paper", true});
+    cases.push_back({"density 1:" + k + ", paper's eq. 3", &kBimaterial, "contrast=" + k + " SPH/momentum_form=paper",
+                     k != "100", refused ? std::optional<Outcome>(Outcome::refused) : std::nullopt});
   }
   run_axis("material", cases);
 }

@@ -34,7 +34,7 @@ def cells(rows, prefix):
     return out
 
 
-def draw(grid, title, path, value):
+def draw(grid, title, path, value, colour=True):
     hs = sorted({k[1] for k in grid})
     cfls = sorted({k[2] for k in grid})
     fig, axes = plt.subplots(1, len(KERNELS), figsize=(4 * len(KERNELS), 3.6), sharey=True)
@@ -54,8 +54,9 @@ def draw(grid, title, path, value):
         ax.set_xlabel("h / dx")
         ax.set_title(kernel)
     axes[0].set_ylabel("CFL factor")
-    fig.colorbar(image, ax=axes, label="log10 largest |E / E0 - 1|")
-    fig.suptitle(title + "   (S stopped, R refused, X wrong; blank: stable)")
+    if colour:
+        fig.colorbar(image, ax=axes, label="log10 largest |E / E0 - 1|")
+    fig.suptitle(title + "\n(S stopped, R refused, X wrong; unmarked: stable)", y=1.04)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     print("wrote", path)
 
@@ -76,7 +77,7 @@ def main():
     out = sys.argv[2]
     draw(cells(rows, ""), "free block, 3 wave transits: energy error", f"{out}/stability-map-free-block.png", log_error)
     draw(cells(rows, "strip "), "tensile strip to 30 %: outcome (the grips do work: no energy measure)",
-         f"{out}/stability-map-strip.png", lambda r: math.nan)
+         f"{out}/stability-map-strip.png", lambda r: math.nan, colour=False)
 
 
 if __name__ == "__main__":

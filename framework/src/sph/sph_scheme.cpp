@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -329,9 +330,27 @@ class Momentum : public Module {
         n_(sph.real("artificial_stress_exponent")),
         hourglass_(sph.real("hourglass_control")),
         weighted_(sph.string("momentum_form") == "density_weighted"),
+        form_where_(sph.where("momentum_form")),
         correct_(sph.boolean("gradient_correction") && sph.boolean("momentum_correction")),
         deviatoric_(deviatoric),
         sums_(std::move(sums)) {}
+
+  // Eq. 3's pair term does not do the stress power's work where the density jumps: refused for a
+  // contrast above 1:3 (measured, docs/stability.md: +10 % energy at 1:2, +23 % at 1:3, +38 % at 1:5,
+  // a blow-up at 1:10, 310 E0 at 1:100; the bound was set after seeing these).
+  void setup(Simulation& sim) override {
+    if (weighted_ || sim.particles.size() == 0) return;
+    const FieldArray& rho = sim.particles.field("density");
+    const auto [lo, hi] = std::minmax_element(rho.data.begin(), rho.data.end());
+    if (*hi > 3.0 * *lo) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "densities from %.4g to %.4g kg/m^3 (1:%.3g)", *lo, *hi, *hi / *lo);
+      throw InputError(form_where_, std::string("[SPH] momentum_form = paper with ") + buf +
+                                        ": eq. 3's pair term gains energy across a density contrast (+23 % at 1:3, "
+                                        "a blow-up at 1:10; docs/stability.md)",
+                       {"use momentum_form = density_weighted (the default), or densities within 1:3"});
+    }
+  }
 
   void declare(ModuleDeclaration& d) override {
     d.uses_neighbours();
@@ -576,6 +595,7 @@ class Momentum : public Module {
   double cfl_, alpha_, beta_, eps_, n_;
   double hourglass_;
   bool weighted_;  // momentum_form = density_weighted
+  SourceLocation form_where_;
   bool correct_, deviatoric_;
   std::shared_ptr<PairSums> sums_;
   std::vector<double> sigma_, artificial_, spacing_;
