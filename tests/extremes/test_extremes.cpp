@@ -295,6 +295,11 @@ TEST(Extremes, ImpactSpeed) {
     const bool fast = s == "1" || s == "100" || s == "1000" || s == "5000";
     cases.push_back({"rod v=" + s + " m/s", &kRod, "v=" + s + "m/s", !fast});
   }
+  // A plate impact: a plate 12 mm wide and 2 mm thick, struck flat, in uniaxial strain at first.
+  for (const char* v : {"100", "1000", "5000"}) {
+    const std::string s = v;
+    cases.push_back({"plate v=" + s + " m/s", &kRod, "W=12mm L=2mm v=" + s + "m/s", s != "1000"});
+  }
   // A contact a hundred times too soft lets the rod through the wall: the contact says so.
   cases.push_back({"rod 1000 m/s, contact too soft", &kRod, "v=1000m/s psi_scale=0.01", false, Outcome::stopped});
   run_axis("impact_speed", cases);
@@ -343,6 +348,27 @@ TEST(Extremes, RefinementLevels) {
     cases.push_back({"levels=" + std::to_string(levels), &kBand,
                      "levels=" + std::to_string(levels) + (levels > 2 ? " dx=1mm" : ""), levels > 2});
   run_axis("refinement_levels", cases);
+}
+
+// Each 2D split pattern at the ends of its (eps, alpha) range, on the spinning, stretching block
+// (stressed, so a pattern's density disturbance shows in the energy) split wherever it enters the
+// band: eps from 0.1 to 1.9 (the support is 2 h), alpha from 0.3 to 1.5 (the schema's end). Where the
+// optimised masses come out non-positive the pattern is refused at start-up.
+TEST(Extremes, SplitPatternsAtTheirEnds) {
+  std::vector<Case> cases;
+  const std::string spin = "omega=2000rad/s 'stretch=500 1/s' v=200m/s x_band=2mm band=20mm ";
+  for (const char* pattern : {"cubical", "triangular", "hexagonal", "hexagonal centre"})
+    for (const char* eps : {"0.1", "1.9"})
+      for (const char* alpha : {"0.3", "1.5"}) {
+        std::string type = pattern, centre = "false";
+        if (type == "hexagonal centre") type = "hexagonal", centre = "true";
+        const bool fast = type == "cubical" || (centre == "true" && std::string(eps) == "1.9");
+        cases.push_back({std::string(pattern) + " eps=" + eps + " alpha=" + alpha, &kBand,
+                         spin + "Refinement/Pattern/type=" + type + " Refinement/Pattern/centre=" + centre +
+                             " Refinement/Pattern/dispersion=" + eps + " Refinement/Pattern/smoothing_length_ratio=" + alpha,
+                         !fast});
+      }
+  run_axis("split_patterns", cases);
 }
 
 // Degenerate input: one particle, a particle with no neighbour, a condition on an empty region, a
