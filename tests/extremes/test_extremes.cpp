@@ -49,6 +49,7 @@ const Scene kFreeBlock{"extremes/free-block.deck", {"kinetic_energy", "internal_
 const Scene kFreeBlock3D{"extremes/free-block-3d.deck", {"kinetic_energy", "internal_energy"}, true};
 const Scene kRod{"extremes/rod-impact.deck", {"kinetic_energy", "internal_energy", "Contact/wall/potential_energy"}};
 const Scene kBimaterial{"extremes/bimaterial.deck", {"kinetic_energy", "internal_energy"}, true};
+const Scene kSplit3D{"extremes/split-block-3d.deck", {"kinetic_energy", "internal_energy"}, true};
 const Scene kBand{"extremes/refined-band.deck", {"kinetic_energy", "internal_energy"}, true};
 // The tensile strip is driven by its grips, which do work: only finiteness and the speed guard count.
 const Scene kStrip{"tensile/tensile.deck", {}, false, false};
@@ -369,6 +370,21 @@ TEST(Extremes, SplitPatternsAtTheirEnds) {
                          !fast});
       }
   run_axis("split_patterns", cases);
+}
+
+// The 3D patterns at the same ends, splitting the whole 3D free block at its first step.
+TEST(Extremes, SplitPatterns3DAtTheirEnds) {
+  std::vector<Case> cases;
+  for (const char* pattern : {"cubical", "octahedral", "tetrahedral", "octahedral centre"})
+    for (const char* eps : {"0.1", "1.9"})
+      for (const char* alpha : {"0.3", "1.5"}) {
+        std::string type = pattern, centre = "false";
+        if (type == "octahedral centre") type = "octahedral", centre = "true";
+        const bool fast = type == "octahedral" && centre == "false" && std::string(eps) == "1.9";
+        cases.push_back({std::string("3D ") + pattern + " eps=" + eps + " alpha=" + alpha, &kSplit3D,
+                         "pattern=" + type + " centre=" + centre + " eps=" + eps + " alpha=" + alpha, !fast});
+      }
+  run_axis("split_patterns_3d", cases);
 }
 
 // Degenerate input: one particle, a particle with no neighbour, a condition on an empty region, a
