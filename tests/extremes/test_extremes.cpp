@@ -407,8 +407,9 @@ TEST(Extremes, DegenerateInput) {
 }
 
 // What the guards say: a runaway particle (here a speed limit below the block's own rim speed of
-// 11.5 m/s) and a particle going through the wall stop the run with exit 2, naming the particle,
-// the limit or the body and what to change, and the history written so far is kept.
+// 11.5 m/s), a particle going through the wall, and a runaway child stop the run with exit 2,
+// naming the particle, the limit or the body and what to change, and the history written so far is
+// kept.
 TEST(Extremes, GuardsNameWhatStoppedTheRun) {
   const DeckRun fast = adaptsph::testing::run_deck(kDecks + kFreeBlock.deck, "extremes-speed", "Problem/speed_limit=5m/s");
   EXPECT_EQ(fast.status, 2) << fast.log;
@@ -420,8 +421,15 @@ TEST(Extremes, GuardsNameWhatStoppedTheRun) {
   EXPECT_NE(through.log.find("is going through body 'wall'"), std::string::npos) << through.log;
   EXPECT_NE(through.log.find("raise psi"), std::string::npos) << through.log;
   EXPECT_TRUE(fs::exists(through.out / "history.csv"));
+  // A child that blows up is named as one, with the pattern setting that usually causes it.
+  const DeckRun child = adaptsph::testing::run_deck(kDecks + kSplit3D.deck, "extremes-child",
+                                                    "pattern=cubical eps=1.9 alpha=0.3");
+  EXPECT_EQ(child.status, 2) << child.log;
+  EXPECT_NE(child.log.find("a child of refinement level 1"), std::string::npos) << child.log;
+  EXPECT_NE(child.log.find("smoothing_length_ratio"), std::string::npos) << child.log;
   fs::remove_all(fast.out);
   fs::remove_all(through.out);
+  fs::remove_all(child.out);
 }
 
 }  // namespace

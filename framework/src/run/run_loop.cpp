@@ -70,8 +70,14 @@ void check_speed(const Simulation& sim, double limit, const std::string& why) {
     if (s2 > limit2) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.4g m/s", std::sqrt(s2));
+      // A child is the usual suspect in an adaptive run: too small an h for its spacing.
+      const std::string child =
+          p.level[i] > 0 ? " (a child of refinement level " + std::to_string(p.level[i]) +
+                               ": a [Refinement/Pattern] smoothing_length_ratio that leaves the children too few "
+                               "neighbours makes them unstable)"
+                         : "";
       throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": particle id " +
-                     std::to_string(p.id[i]) + " moves at " + buf + ", faster than the speed limit " + why +
+                     std::to_string(p.id[i]) + child + " moves at " + buf + ", faster than the speed limit " + why +
                      "; the run is unstable, its energy growing without bound (reduce the time step, or see "
                      "docs/stability.md for the settings that hold), or set [Problem] speed_limit");
     }
