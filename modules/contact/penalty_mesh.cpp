@@ -86,7 +86,7 @@ class PenaltyMesh : public Module {
 
   void run(Stage, Simulation& sim) override {
     if (meshes_.empty()) resolve(sim);
-    through_ = -1;
+    through_ = {};
     deep_now_.clear();
     Particles& p = sim.particles;
     const std::size_t n = p.size();
@@ -134,12 +134,8 @@ class PenaltyMesh : public Module {
                 const double entered = before != deep_.end() ? before->second : sc.depth;
                 deep_now_[key] = entered;
                 if (sc.depth > entered + 0.1 * k.R &&
-                    (through_ < 0 || p.id[i] < p.id[static_cast<std::size_t>(through_)])) {
-                  through_ = static_cast<long long>(i);
-                  through_body_ = b;
-                  through_depth_ = sc.depth;
-                  through_R_ = k.R;
-                }
+                    (through_.particle < 0 || p.id[i] < p.id[static_cast<std::size_t>(through_.particle)]))
+                  through_ = {static_cast<long long>(i), b, sc.depth, k.R};
               }
             }
           const Vec3 vi{v[i * D], v[i * D + 1], D == 3 ? v[i * D + 2] : 0.0};
@@ -195,13 +191,13 @@ class PenaltyMesh : public Module {
       body.contact_torque = body.contact_torque + T;
     }
     deep_.swap(deep_now_);
-    if (through_ >= 0) {
-      const std::size_t i = static_cast<std::size_t>(through_);
+    if (through_.particle >= 0) {
+      const std::size_t i = static_cast<std::size_t>(through_.particle);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%.3g m behind the surface and going deeper, more than half the range R = %.3g m",
-                    through_depth_, through_R_);
+                    through_.depth, through_.R);
       throw RunError("[" + block_ + "] step " + std::to_string(sim.step) + ": particle id " + std::to_string(p.id[i]) +
-                     " is going through body '" + body_names_[through_body_] + "' (" + buf +
+                     " is going through body '" + body_names_[through_.body] + "' (" + buf +
                      "): the contact is too soft for this impact; raise psi (the force at the surface), or the range");
     }
     dissipated_ += dissipation * sim.dt;
@@ -306,12 +302,15 @@ class PenaltyMesh : public Module {
   std::vector<Vec3> force_;
   std::vector<double> potential_, dissipation_, nearest_, nearest_fraction_;
   std::vector<int> count_;
-  long long through_ = -1;  // a particle going through a body, when one is
+  // A particle going through a body, when one is (particle < 0: none).
+  struct Through {
+    long long particle = -1;
+    std::size_t body = 0;
+    double depth = 0.0, R = 0.0;
+  } through_;
   // (particle id, body) -> the depth at which a particle first got more than R / 2 behind a
   // surface, for the particles there at the last evaluation, and at this one.
   std::map<std::pair<std::int64_t, std::size_t>, double> deep_, deep_now_;
-  std::size_t through_body_ = 0;
-  double through_depth_ = 0.0, through_R_ = 0.0;
   FieldReader<Vector> position_, velocity_;
   FieldReader<Scalar> mass_;
   FieldWriter<Vector> acceleration_;

@@ -190,7 +190,7 @@ TEST(SpinningBody, ConservesMomentumAngularMomentumAndEnergyOver1000Steps) {
 // the work sigma : L, so kinetic + internal energy changes only by the time integration. The stress
 // power is integrated as the trapezoid of the stress at the start and at the end of the step, as the
 // leapfrog's two kicks do the work, which makes it second order: measured 4.7e-4 at cfl 0.3 and
-// 5.5e-5 at 0.1 (ratio 8.5). All of it at the end-of-step stress was first order: 0.49 and 0.16
+// 5.3e-5 at 0.1 (ratio 8.9). All of it at the end-of-step stress was first order: 0.49 and 0.16
 // (ratio 3.0). Tolerances: 2e-3 at cfl 0.3, and a ratio above 6 (order 1.6) for the order.
 TEST(StretchingBody, EnergyIsConservedToSecondOrderInTheStep) {
   double error[2];

@@ -28,18 +28,11 @@ std::string seconds(double t) {
   return buf;
 }
 
-// Stops the run at the first particle whose state is not finite, naming it.
-void check_finite(const Simulation& sim) {
-  const Particles& p = sim.particles;
-  for (const char* name : {"position", "velocity"}) {
-    const FieldArray& f = p.field(name);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (int c = 0; c < f.components; ++c)
-        if (!std::isfinite(f.at(i)[c]))
-          throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": particle id " +
-                         std::to_string(p.id[i]) + " has a non-finite " + name +
-                         "; the run is unstable (reduce the time step or check the material data)");
-  }
+// |v|^2 of particle i.
+double speed2(const FieldArray& v, std::size_t i) {
+  double s2 = 0.0;
+  for (int k = 0; k < v.components; ++k) s2 += v.at(i)[k] * v.at(i)[k];
+  return s2;
 }
 
 // The fastest signal at the start: |v| + c of any particle (c where a material gives it).
@@ -47,27 +40,28 @@ double fastest_signal(const Particles& p) {
   const FieldArray& v = p.field("velocity");
   const FieldArray* c = p.has_field("sound_speed") ? &p.field("sound_speed") : nullptr;
   double fastest = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    double s2 = 0.0;
-    for (int k = 0; k < v.components; ++k) s2 += v.at(i)[k] * v.at(i)[k];
-    fastest = std::max(fastest, std::sqrt(s2) + (c ? c->at(i)[0] : 0.0));
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) fastest = std::max(fastest, std::sqrt(speed2(v, i)) + (c ? c->at(i)[0] : 0.0));
   return fastest;
 }
 
-// Stops the run at the first particle faster than the speed limit: an instability (a time step past
-// the stable one, an ill-conditioned correction, a contact too soft for the impact) grows the
-// energy exponentially, and this catches it while the state is still finite and the outputs mean
-// something.
-void check_speed(const Simulation& sim, double limit, const std::string& why) {
-  if (!(limit > 0.0)) return;
+// Stops the run at the first particle whose state is not finite, or that is faster than the speed
+// limit (`limit`, `why` says where it comes from), naming it. An instability (a time step past the
+// stable one, an ill-conditioned correction) grows the energy exponentially: the speed limit
+// catches it while the state is still finite and the outputs mean something.
+void check_state(const Simulation& sim, double limit, const std::string& why) {
   const Particles& p = sim.particles;
+  const FieldArray& x = p.field("position");
   const FieldArray& v = p.field("velocity");
   const double limit2 = limit * limit;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    double s2 = 0.0;
-    for (int k = 0; k < v.components; ++k) s2 += v.at(i)[k] * v.at(i)[k];
-    if (s2 > limit2) {
+    for (const FieldArray* f : {&x, &v})
+      for (int c = 0; c < f->components; ++c)
+        if (!std::isfinite(f->at(i)[c]))
+          throw RunError("step " + std::to_string(sim.step) + ", t = " + seconds(sim.time) + ": particle id " +
+                         std::to_string(p.id[i]) + " has a non-finite " + (f == &x ? "position" : "velocity") +
+                         "; the run is unstable (reduce the time step or check the material data)");
+    const double s2 = speed2(v, i);
+    if (limit > 0.0 && s2 > limit2) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.4g m/s", std::sqrt(s2));
       // A child is the usual suspect in an adaptive run: too small an h for its spacing.
@@ -82,6 +76,18 @@ void check_speed(const Simulation& sim, double limit, const std::string& why) {
                      "docs/stability.md for the settings that hold), or set [Problem] speed_limit");
     }
   }
+}
+
+// The speed limit of the run and where it comes from: [Problem] speed_limit, else 10 times the
+// fastest |v| + c at the start (`start_speed`).
+std::pair<double, std::string> speed_limit(const ProblemSettings& settings, double start_speed) {
+  char buf[128];
+  if (settings.speed_limit > 0.0) {
+    std::snprintf(buf, sizeof buf, "%.4g m/s ([Problem] speed_limit)", settings.speed_limit);
+    return {settings.speed_limit, buf};
+  }
+  std::snprintf(buf, sizeof buf, "%.4g m/s (10 times the fastest |v| + c at the start)", 10.0 * start_speed);
+  return {10.0 * start_speed, buf};
 }
 
 // The smallest step any module allows now. Throws when none sets a limit, or when the step has
@@ -206,18 +212,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
       write_requested_checkpoint();
     }
     if (counters.start_speed == 0.0) counters.start_speed = fastest_signal(sim.particles);
-    double speed_limit = plan.settings.speed_limit;
-    std::string speed_why;
-    {
-      char buf[128];
-      if (speed_limit > 0.0) {
-        std::snprintf(buf, sizeof buf, "%.4g m/s ([Problem] speed_limit)", speed_limit);
-      } else {
-        speed_limit = 10.0 * counters.start_speed;
-        std::snprintf(buf, sizeof buf, "%.4g m/s (10 times the fastest |v| + c at the start)", speed_limit);
-      }
-      speed_why = buf;
-    }
+    const auto [limit, limit_why] = speed_limit(plan.settings, counters.start_speed);
     const double end = plan.settings.end_time;
     double& first_dt = counters.first_dt;
     while (sim.time < end * (1.0 - 1e-12) && sim.step < plan.settings.max_steps) {
@@ -236,8 +231,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
       run_part(StepPart::kick);
       sim.time += sim.dt;
       ++sim.step;
-      check_finite(sim);
-      check_speed(sim, speed_limit, speed_why);
+      check_state(sim, limit, limit_why);
       run_part(StepPart::adapt);
       if (plan.scheduler.has_stage(Stage::refinement) || plan.scheduler.has_stage(Stage::coarsening)) prepare_reset();
       run_part(StepPart::record);

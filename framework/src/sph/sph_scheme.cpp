@@ -82,6 +82,19 @@ const Schema& sph_schema() {
 
 namespace {
 
+// The stress power per unit volume sigma : L, sigma = -p I + S (S null: no deviatoric stress), of one
+// particle: its p, its S and its L (D x D, row-major).
+template <int D>
+double stress_power(double pressure, const double* S, const double* L) {
+  double power = 0.0;
+  for (int a = 0; a < D; ++a) {
+    power -= pressure * L[a * D + a];
+    if (S)
+      for (int b = 0; b < D; ++b) power += S[a * D + b] * L[a * D + b];
+  }
+  return power;
+}
+
 class NeighbourSearch : public Module {
  public:
   explicit NeighbourSearch(long long reorder_every) : reorder_every_(reorder_every) {}
@@ -292,16 +305,8 @@ class Continuity : public Module {
     const double* S = deviatoric_ ? S_.in(p) : nullptr;
     double* energy = energy_.in(p);
 #pragma omp parallel for if (n >= kMinParallelLoop)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double* Li = grad + i * D * D;
-      double power = 0.0;
-      for (int a = 0; a < D; ++a) {
-        power -= pr[i] * Li[a * D + a];
-        if (S)
-          for (int b = 0; b < D; ++b) power += S[i * D * D + a * D + b] * Li[a * D + b];
-      }
-      energy[i] += 0.5 * dt * power / rho[i];
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      energy[i] += 0.5 * dt * stress_power<D>(pr[i], S ? S + i * D * D : nullptr, grad + i * D * D) / rho[i];
     // Density is advanced after all rates are known: the gradient above used the old densities.
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) rho[i] += dt * rate[i];
@@ -461,9 +466,7 @@ class Momentum : public Module {
         for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) s(a, b) += S[i * D * D + a * D + b];
       const double inv_rho2 = weighted_ ? 1.0 : 1.0 / (rho[i] * rho[i]);
-      double power = 0.0;  // sigma : L, the stress power per unit volume
-      for (int a = 0; a < D; ++a)
-        for (int b = 0; b < D; ++b) power += s(a, b) * L[i * D * D + a * D + b];
+      const double power = stress_power<D>(pr[i], S ? S + i * D * D : nullptr, L + i * D * D);
       Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> sig(sigma_.data() + i * D * D);
       if (correct_)
         sig = s * Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(correction + i * D * D) * inv_rho2;
