@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace adaptsph {
@@ -52,10 +53,14 @@ class ADAPTSPH_API Kernel {
     double operator()(double r2, double h, double inverse) const {
       const double reach = support * h;
       if (!(r2 < reach * reach)) return 0.0;
+      return inside(r2, inverse);
+    }
+    /// The same for a pair known to lie inside the support (r2 < (support h)^2), h = 1 / inverse.
+    double inside(double r2, double inverse) const {
       const double q = std::sqrt(r2) * inverse;
       const double inverse2 = inverse * inverse;
       const double s = q * inverse_step;
-      const auto k = static_cast<std::size_t>(s);
+      const auto k = static_cast<std::int64_t>(s);  // s >= 0; a signed conversion is one instruction
       const double f = s - static_cast<double>(k);
       const double g = table[k] + f * (table[k + 1] - table[k]);
       return sigma * (D == 2 ? inverse2 * inverse2 : inverse2 * inverse2 * inverse) * g;

@@ -199,11 +199,17 @@ class Continuity : public Module {
   }
 
   void run(Stage, Simulation& sim) override {
-    with_dimension(sim.dimension(), [&]<int D>() { compute<D>(sim); });
+    with_dimension(sim.dimension(), [&]<int D>() {
+      if (correct_)
+        compute<D, true>(sim);
+      else
+        compute<D, false>(sim);
+    });
   }
 
  private:
-  template <int D>
+  // kCorrect: gradient_correction, which needs M and takes the density rate from the corrected L.
+  template <int D, bool kCorrect>
   void compute(Simulation& sim) {
     Particles& p = sim.particles;
     const Kernel& kernel = *sim.kernel();
@@ -220,9 +226,13 @@ class Continuity : public Module {
     volume_.resize(n);  // V_j = m_j / rho_j once per particle, not once per pair
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
-    // Each pair once: drho, L and M of both particles from the same dx, dv and kernel gradient
-    // (for j, dx and dv change sign together). Record: drho, L (D x D), M (upper triangle).
-    constexpr int kL = 1, kM = 1 + D * D, kWidth = 1 + D * D + D * (D + 1) / 2;
+    // Each pair once: L and M (corrected) or drho and L (uncorrected) of both particles from the same
+    // dx, dv and kernel gradient (for j, dx and dv change sign together). Record: drho (uncorrected),
+    // L (D x D), M (corrected, upper triangle). The corrected density rate is -rho tr(L M^-1); eq. 4's
+    // drho is summed only where M cannot be inverted.
+    // The record is padded to an even width: the loops over it become vector operations of two doubles.
+    constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D, kUsed = kM + (kCorrect ? D * (D + 1) / 2 : 0);
+    constexpr int kWidth = kUsed + kUsed % 2;
     const auto gradient = kernel.pair_gradient<D>();
     const double* vol = volume_.data();
     sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
@@ -233,39 +243,42 @@ class Continuity : public Module {
         xi[a] = x[i * D + a];
         vi[a] = v[i * D + a];
       }
-      const double mi = m[i], vol_i = vol[i], hi = h[i], inverse_hi = 1.0 / hi;
-      for (std::uint32_t j : nl.upper(i)) {
-        double dx[D], r2 = 0.0;
-        for (int a = 0; a < D; ++a) {
-          dx[a] = xi[a] - x[j * D + a];
-          r2 += dx[a] * dx[a];
-        }
-        const double hj = h[j];
-        const double F = hj == hi ? gradient(r2, hi, inverse_hi) : gradient(r2, 0.5 * (hi + hj));
-        if (F == 0.0) continue;
-        double* other = target(j);
-        double dv[D], s = 0.0;
-        for (int a = 0; a < D; ++a) {
-          dv[a] = v[j * D + a] - vi[a];
-          s += dv[a] * dx[a];
-        }
-        s *= F;
-        own[0] -= m[j] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4
-        other[0] -= mi * s;
-        const double wj = vol[j] * F, wi = vol_i * F;
-        for (int a = 0; a < D; ++a)
-          for (int b = 0; b < D; ++b) {
-            const double p = dv[a] * dx[b];
-            own[kL + a * D + b] += wj * p;
-            other[kL + a * D + b] += wi * p;
+      const double mi = m[i], vol_i = vol[i];
+      for_each_pair_block<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](const PairBlock<D>& b) {
+        // Each pair's terms first, then particle i's sums and the neighbours' in loops of their own,
+        // simple enough for the compiler to keep i's sums in vector registers.
+        alignas(16) double term[PairBlock<D>::kSize][kWidth];
+        for (std::size_t k = 0; k < b.count; ++k) {
+          const std::uint32_t j = b.index[k];
+          const double* dx = b.dx + k * D;
+          double dv[D];
+          for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
+          double* t = term[k];
+          if constexpr (!kCorrect) {
+            double s = 0.0;
+            for (int a = 0; a < D; ++a) s += dv[a] * dx[a];
+            t[0] = b.F[k] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4, without m_j
           }
-        for (int a = 0, k = kM; a < D; ++a)
-          for (int b = a; b < D; ++b, ++k) {
-            const double q = dx[a] * dx[b];  // sum V_j (x_j - x_i) (x) grad W
-            own[k] -= wj * q;
-            other[k] -= wi * q;
-          }
-      }
+          for (int a = 0; a < D; ++a)
+            for (int c = 0; c < D; ++c) t[kL + a * D + c] = dv[a] * dx[c];
+          if constexpr (kCorrect)
+            for (int a = 0, c = kM; a < D; ++a)
+              for (int e = a; e < D; ++e, ++c) t[c] = -(dx[a] * dx[e]);  // sum V_j (x_j - x_i) (x) grad W
+          if constexpr (kWidth > kUsed) t[kUsed] = 0.0;
+        }
+        for (std::size_t k = 0; k < b.count; ++k) {
+          const std::uint32_t j = b.index[k];
+          const double w = vol[j] * b.F[k];
+          if constexpr (!kCorrect) own[0] -= m[j] * term[k][0];
+          for (int c = kL; c < kWidth; ++c) own[c] += w * term[k][c];
+        }
+        for (std::size_t k = 0; k < b.count; ++k) {
+          double* other = target(b.index[k]);
+          const double w = vol_i * b.F[k];
+          if constexpr (!kCorrect) other[0] -= mi * term[k][0];
+          for (int c = kL; c < kWidth; ++c) other[c] += w * term[k][c];
+        }
+      });
       double* mine = target(i);
       for (int k = 0; k < kWidth; ++k) mine[k] += own[k];
     }, [](double* into, const double* from) {
@@ -274,24 +287,27 @@ class Continuity : public Module {
 #pragma omp parallel for schedule(static) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
       const double* record = sums_->record(i);
-      const double drho = record[0];
-      const double* L = record + kL;
+      Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> Li(grad + i * D * D);
+      Li = Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(record + kL);
+      if constexpr (!kCorrect) {
+        rate[i] = record[0];
+        continue;
+      }
       Eigen::Matrix<double, D, D> M;
       for (int a = 0, k = kM; a < D; ++a)
         for (int b = a; b < D; ++b, ++k) M(a, b) = M(b, a) = record[k];
-      rate[i] = drho;
-      Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> Li(grad + i * D * D);
-      Li = Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(L);
       // Bonet-Lok: L M^-1 is exact for linear velocity fields; skip an ill-conditioned M (too few
       // neighbours, or a crushed neighbourhood in an impact): det M below a tenth of (|M| / sqrt D)^D,
       // an eigenvalue ratio of about 20. Where M^-1 is larger the correction feeds energy in
       // (docs/stability.md: 1e-3 let a 1 km/s rod impact double its energy, or blow up).
-      const bool invertible = correct_ && std::fabs(M.determinant()) > 0.1 * std::pow(M.norm() / std::sqrt(double(D)), D);
+      const bool invertible = std::fabs(M.determinant()) > 0.1 * std::pow(M.norm() / std::sqrt(double(D)), D);
       Eigen::Matrix<double, D, D> Minv = Eigen::Matrix<double, D, D>::Identity();
       if (invertible) {
         Minv = M.inverse();
         Li = (Li * Minv).eval();
         rate[i] = -rho[i] * Li.trace();  // eq. 2 with the corrected divergence
+      } else {
+        rate[i] = density_rate<D>(i, nl.of(i), x, v, m, h, gradient);  // eq. 4
       }
       if (correction)
         Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>>(correction + i * D * D) = Minv.transpose();
@@ -310,6 +326,19 @@ class Continuity : public Module {
     // Density is advanced after all rates are known: the gradient above used the old densities.
 #pragma omp parallel for if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) rho[i] += dt * rate[i];
+  }
+
+  // Eq. 4 for particle i alone, sum_j m_j (v_i - v_j) . grad_i W over all its neighbours.
+  template <int D>
+  static double density_rate(std::size_t i, std::span<const std::uint32_t> neighbours, const double* x, const double* v,
+                             const double* m, const double* h, const Kernel::PairGradient<D>& gradient) {
+    double drho = 0.0;
+    for_each_pair<D>(neighbours, x, h, x + i * D, h[i], gradient, [&](std::uint32_t j, double F, const double* dx, double) {
+      double s = 0.0;
+      for (int a = 0; a < D; ++a) s += (v[j * D + a] - v[i * D + a]) * dx[a];
+      drho -= m[j] * F * s;
+    });
+    return drho;
   }
 
   std::vector<MaterialGroups> materials_;
@@ -467,7 +496,8 @@ class Momentum : public Module {
           for (int b = 0; b < D; ++b) s(a, b) += S[i * D * D + a * D + b];
       const double inv_rho2 = weighted_ ? 1.0 : 1.0 / (rho[i] * rho[i]);
       const double power = stress_power<D>(pr[i], S ? S + i * D * D : nullptr, L + i * D * D);
-      Eigen::Map<Eigen::Matrix<double, D, D, Eigen::RowMajor>> sig(sigma_.data() + i * D * D);
+      // Stored by columns: the pair loop sums t = sum_b column_b dx_b, a vector operation over the rows.
+      Eigen::Map<Eigen::Matrix<double, D, D, Eigen::ColMajor>> sig(sigma_.data() + i * D * D);
       if (correct_)
         sig = s * Eigen::Map<const Eigen::Matrix<double, D, D, Eigen::RowMajor>>(correction + i * D * D) * inv_rho2;
       else
@@ -559,16 +589,17 @@ class Momentum : public Module {
           const double* sigma_j = sigma + j * D * D;
           const double mjF = m[j] * F, miF = mi * F;
           const double g = kWeighted ? 1.0 / (rhoi * rho[j]) : 1.0;  // the stress terms' pair weight
-          for (int a = 0; a < D; ++a) {
-            double t = 0.0;
-            for (int b = 0; b < D; ++b) {
-              double T = sigma_i[a * D + b] + sigma_j[a * D + b];  // eq. 3
+          double t[D] = {};
+          for (int b = 0; b < D; ++b)
+            for (int a = 0; a < D; ++a) {
+              double T = sigma_i[b * D + a] + sigma_j[b * D + a];  // eq. 3, sigma by columns
               if constexpr (kStress) T += fn * (artificial[i * D * D + a * D + b] + artificial[j * D * D + a * D + b]);
-              t += T * dx[b];
+              t[a] += T * dx[b];
             }
-            t = g * t - visc * dx[a];
-            own[a] += mjF * t;
-            other[a] -= miF * t;
+          for (int a = 0; a < D; ++a) {
+            t[a] = g * t[a] - visc * dx[a];
+            own[a] += mjF * t[a];
+            other[a] -= miF * t[a];
           }
         }
         double* mine = target(i);
