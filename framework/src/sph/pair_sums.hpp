@@ -79,77 +79,44 @@ class PairSums {
   std::vector<std::size_t> ends_, limits_;
 };
 
-/// A block of a particle i's pairs inside their support, as for_each_pair_block hands them over: pair m is
-/// particle index[m], F[m] the kernel gradient over r at h_ij = (h_i + h_j) / 2 (never zero),
-/// dx + m * D = x_i - x_j and r2[m] = |x_i - x_j|^2.
-template <int D>
-struct PairBlock {
-  static constexpr std::size_t kSize = 64;
-  std::size_t count = 0;
-  std::uint32_t index[kSize];
-  double F[kSize], r2[kSize], dx[kSize * D];
-};
-
-/// Calls block(const PairBlock<D>&) for the pairs of particle i (position xi, smoothing length hi) with
-/// the candidates j in `candidates` that lie inside the pair's support, support * h_ij, in list order;
-/// pairs whose F is zero are left out. Each block of candidates is taken in passes: the distances and
-/// which pairs lie inside, without a jump (a far candidate costs no mispredicted branch); then the
-/// gradients of those inside, whose square roots and table look-ups do not wait for each other. One
-/// loop doing all of it pair by pair waits on every pair's square root and look-up in turn.
-template <int D, class Block>
-[[gnu::always_inline]] inline void for_each_pair_block(std::span<const std::uint32_t> candidates, const double* x,
-                                                       const double* h, const double* xi, double hi,
-                                                       const Kernel::PairGradient<D>& gradient, Block&& block) {
-  PairBlock<D> b;
-  double hs[PairBlock<D>::kSize];
+/// Calls pair(j, F, dx, r2) for the candidates j of particle i (position xi, smoothing length hi) that lie
+/// inside the pair's support, support * h_ij with h_ij = (h_i + h_j) / 2, in list order: F is the kernel
+/// gradient over r at h_ij, dx = x_i - x_j (D numbers) and r2 = |dx|^2. Pairs whose F is zero are left out.
+/// The candidates are taken in blocks, each in three passes: the distances and which pairs lie inside,
+/// without a jump (a far candidate costs no mispredicted branch); the gradients of those inside, whose
+/// square roots and table look-ups do not wait for each other; then the pairs' terms. One pass doing
+/// all of it pair by pair waits on every pair's square root and look-up in turn (continuity: 1.4 times
+/// the time in 3D). Momentum's loop, whose terms per pair are longer, is faster pair by pair.
+template <int D, class Pair>
+[[gnu::always_inline]] inline void for_each_pair(std::span<const std::uint32_t> candidates, const double* x, const double* h,
+                                                 const double* xi, double hi, const Kernel::PairGradient<D>& gradient,
+                                                 Pair&& pair) {
+  constexpr std::size_t kBlock = 64;
+  std::uint32_t index[kBlock];
+  double r2s[kBlock], hs[kBlock], F[kBlock], dxs[kBlock * D];
   const double inverse_hi = 1.0 / hi, support = gradient.support;
-  for (std::size_t start = 0; start < candidates.size(); start += PairBlock<D>::kSize) {
-    const std::size_t stop = std::min(candidates.size(), start + PairBlock<D>::kSize);
+  for (std::size_t start = 0; start < candidates.size(); start += kBlock) {
+    const std::size_t stop = std::min(candidates.size(), start + kBlock);
     std::size_t inside = 0;
     for (std::size_t k = start; k < stop; ++k) {
       const std::uint32_t j = candidates[k];
       double r2 = 0.0;
       for (int a = 0; a < D; ++a) {
         const double d = xi[a] - x[std::size_t(j) * D + a];
-        b.dx[inside * D + a] = d;
+        dxs[inside * D + a] = d;
         r2 += d * d;
       }
       const double hij = 0.5 * (hi + h[j]), reach = support * hij;
-      b.index[inside] = j;
-      b.r2[inside] = r2;
+      index[inside] = j;
+      r2s[inside] = r2;
       hs[inside] = hij;
       inside += r2 < reach * reach;  // the next candidate overwrites a far one
     }
     // 1 / h_ij is 1 / h_i, bit for bit, where h_j = h_i: no division there.
-    bool zero = false;
-    for (std::size_t m = 0; m < inside; ++m) {
-      b.F[m] = gradient.inside(b.r2[m], hs[m] == hi ? inverse_hi : 1.0 / hs[m]);
-      zero |= b.F[m] == 0.0;
-    }
-    b.count = inside;
-    if (zero) {  // rare: a pair at the very edge of the support, where the table is zero
-      b.count = 0;
-      for (std::size_t m = 0; m < inside; ++m) {
-        if (b.F[m] == 0.0) continue;
-        b.index[b.count] = b.index[m];
-        b.F[b.count] = b.F[m];
-        b.r2[b.count] = b.r2[m];
-        for (int a = 0; a < D; ++a) b.dx[b.count * D + a] = b.dx[m * D + a];
-        ++b.count;
-      }
-    }
-    if (b.count > 0) block(b);
+    for (std::size_t m = 0; m < inside; ++m) F[m] = gradient.inside(r2s[m], hs[m] == hi ? inverse_hi : 1.0 / hs[m]);
+    for (std::size_t m = 0; m < inside; ++m)
+      if (F[m] != 0.0) pair(index[m], F[m], dxs + m * D, r2s[m]);
   }
-}
-
-/// for_each_pair_block, one pair at a time: pair(j, F, dx, r2).
-template <int D, class Pair>
-[[gnu::always_inline]] inline void for_each_pair(std::span<const std::uint32_t> candidates, const double* x, const double* h,
-                                                 const double* xi, double hi, const Kernel::PairGradient<D>& gradient,
-                                                 Pair&& pair) {
-  for_each_pair_block<D>(candidates, x, h, xi, hi, gradient, [&](const PairBlock<D>& b) {
-    for (std::size_t m = 0; m < b.count; ++m) pair(b.index[m], b.F[m], b.dx + m * D, b.r2[m]);
-  });
 }
 
 }  // namespace adaptsph

@@ -230,9 +230,7 @@ class Continuity : public Module {
     // dx, dv and kernel gradient (for j, dx and dv change sign together). Record: drho (uncorrected),
     // L (D x D), M (corrected, upper triangle). The corrected density rate is -rho tr(L M^-1); eq. 4's
     // drho is summed only where M cannot be inverted.
-    // The record is padded to an even width: the loops over it become vector operations of two doubles.
-    constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D, kUsed = kM + (kCorrect ? D * (D + 1) / 2 : 0);
-    constexpr int kWidth = kUsed + kUsed % 2;
+    constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D, kWidth = kM + (kCorrect ? D * (D + 1) / 2 : 0);
     const auto gradient = kernel.pair_gradient<D>();
     const double* vol = volume_.data();
     sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
@@ -244,40 +242,31 @@ class Continuity : public Module {
         vi[a] = v[i * D + a];
       }
       const double mi = m[i], vol_i = vol[i];
-      for_each_pair_block<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](const PairBlock<D>& b) {
-        // Each pair's terms first, then particle i's sums and the neighbours' in loops of their own,
-        // simple enough for the compiler to keep i's sums in vector registers.
-        alignas(16) double term[PairBlock<D>::kSize][kWidth];
-        for (std::size_t k = 0; k < b.count; ++k) {
-          const std::uint32_t j = b.index[k];
-          const double* dx = b.dx + k * D;
-          double dv[D];
-          for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
-          double* t = term[k];
-          if constexpr (!kCorrect) {
-            double s = 0.0;
-            for (int a = 0; a < D; ++a) s += dv[a] * dx[a];
-            t[0] = b.F[k] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4, without m_j
+      for_each_pair<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](std::uint32_t j, double F, const double* dx, double) {
+        double* other = target(j);
+        double dv[D];
+        for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
+        if constexpr (!kCorrect) {
+          double s = 0.0;
+          for (int a = 0; a < D; ++a) s += dv[a] * dx[a];
+          s *= F;
+          own[0] -= m[j] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4
+          other[0] -= mi * s;
+        }
+        const double wj = vol[j] * F, wi = vol_i * F;
+        for (int a = 0; a < D; ++a)
+          for (int b = 0; b < D; ++b) {
+            const double p = dv[a] * dx[b];
+            own[kL + a * D + b] += wj * p;
+            other[kL + a * D + b] += wi * p;
           }
-          for (int a = 0; a < D; ++a)
-            for (int c = 0; c < D; ++c) t[kL + a * D + c] = dv[a] * dx[c];
-          if constexpr (kCorrect)
-            for (int a = 0, c = kM; a < D; ++a)
-              for (int e = a; e < D; ++e, ++c) t[c] = -(dx[a] * dx[e]);  // sum V_j (x_j - x_i) (x) grad W
-          if constexpr (kWidth > kUsed) t[kUsed] = 0.0;
-        }
-        for (std::size_t k = 0; k < b.count; ++k) {
-          const std::uint32_t j = b.index[k];
-          const double w = vol[j] * b.F[k];
-          if constexpr (!kCorrect) own[0] -= m[j] * term[k][0];
-          for (int c = kL; c < kWidth; ++c) own[c] += w * term[k][c];
-        }
-        for (std::size_t k = 0; k < b.count; ++k) {
-          double* other = target(b.index[k]);
-          const double w = vol_i * b.F[k];
-          if constexpr (!kCorrect) other[0] -= mi * term[k][0];
-          for (int c = kL; c < kWidth; ++c) other[c] += w * term[k][c];
-        }
+        if constexpr (kCorrect)
+          for (int a = 0, k = kM; a < D; ++a)
+            for (int b = a; b < D; ++b, ++k) {
+              const double q = dx[a] * dx[b];  // sum V_j (x_j - x_i) (x) grad W
+              own[k] -= wj * q;
+              other[k] -= wi * q;
+            }
       });
       double* mine = target(i);
       for (int k = 0; k < kWidth; ++k) mine[k] += own[k];
@@ -300,7 +289,8 @@ class Continuity : public Module {
       // neighbours, or a crushed neighbourhood in an impact): det M below a tenth of (|M| / sqrt D)^D,
       // an eigenvalue ratio of about 20. Where M^-1 is larger the correction feeds energy in
       // (docs/stability.md: 1e-3 let a 1 km/s rod impact double its energy, or blow up).
-      const bool invertible = std::fabs(M.determinant()) > 0.1 * std::pow(M.norm() / std::sqrt(double(D)), D);
+      const double scale = M.norm() / std::sqrt(double(D));  // an eigenvalue's size
+      const bool invertible = std::fabs(M.determinant()) > 0.1 * (D == 2 ? scale * scale : scale * scale * scale);
       Eigen::Matrix<double, D, D> Minv = Eigen::Matrix<double, D, D>::Identity();
       if (invertible) {
         Minv = M.inverse();
