@@ -469,12 +469,12 @@ class Momentum : public Module {
 
     // sigma_i w_i and the artificial stress R_i w_i per particle, once: w_i = 1 for the density-weighted
     // pair term (sigma_i + sigma_j) / (rho_i rho_j), 1 / rho_i^2 for eq. 3's.
-    sigma_.assign(n * D * D, 0.0);
+    sigma_.resize(n * D * D);  // every entry is written below
     // momentum_correction: the same corrected kernel gradient C_i grad W, C_i = M_i^-T, as the velocity
     // gradient (continuity computed it); then the work of the pair forces is exactly sigma : L and
     // energy is conserved. Correcting L alone feeds energy in (blow-ups near free surfaces in bending).
     const double* correction = correct_ ? correction_.in(p) : nullptr;
-    artificial_.assign(eps_ > 0 ? n * D * D : 0, 0.0);
+    artificial_.resize(eps_ > 0 ? n * D * D : 0);
     spacing_.assign(eps_ > 0 ? n : 0, 0.0);
     mu_max_.assign(beta_ > 0 ? n : 0, 0.0);  // max_j |mu_ij| of each particle, for the time step
     if (beta_ > 0) mu_revision_ = p.revision();
