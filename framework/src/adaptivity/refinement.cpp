@@ -97,7 +97,14 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
         // A density gradient steep enough to give a child no positive density is no linear field.
         if (!(child_linear[out * width] > 0.0)) reconstructed[k] = 0;
       }
-      if (!has_density && !interpolate_velocity) continue;
+    }
+    // The kernel-weighted density and velocity at each child, where they are used: a reconstructed
+    // density replaces this one (the sums cost as much as the rest of the split together).
+    const bool density_needed = has_density && !reconstructed[k];
+    if (!density_needed && !interpolate_velocity) continue;
+    for (std::size_t c = 0; c < per_parent; ++c) {
+      const std::size_t out = k * per_parent + c;
+      const double* xc = &child_x[out * dim];
       double mass_sum = 0.0, volume_sum = 0.0, mv[3] = {0.0, 0.0, 0.0};
       // Only the parent's own group, so its material: at an interface densities must not blend.
       auto add = [&](std::size_t j) {
