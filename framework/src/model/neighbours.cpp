@@ -145,13 +145,20 @@ inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::in
   return true;
 }
 
-/// Calls emit(original index of j) for each candidate j of binned particle k found by its own
-/// scan, in cell order.
-template <int D, class Emit>
-inline void candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g, Emit&& emit) {
+/// Writes the original index of each candidate j of binned particle k found by its own scan, in cell
+/// order, from `out` on (room for the whole stencil); returns the end. Each particle of the stencil is
+/// written and kept or overwritten, without a jump: about a quarter of a scan is kept, in no order a
+/// branch predictor could learn. Measured side by side: the adaptive band (tools/benchmarks) 1.08 times as
+/// fast as with a jump, the uniform 3D lattice's build 1.05 times as slow.
+template <int D>
+inline std::uint32_t* candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g,
+                                 std::uint32_t* out) {
   for (const Run run : stencil.runs)
-    for (std::uint32_t m = run.begin; m < run.end; ++m)
-      if (m != k && close<D>(b, k, m, g)) emit(b.index[m]);
+    for (std::uint32_t m = run.begin; m < run.end; ++m) {
+      *out = b.index[m];
+      out += (m != k) & close<D>(b, k, m, g);
+    }
+  return out;
 }
 
 /// For a particle k scanning more than one cell either side: calls give(m) for each candidate m
@@ -245,8 +252,7 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
       std::size_t population = 0;
       for (const Run run : stencil.runs) population += run.end - run.begin;
       std::uint32_t* begin = cursor.room(population);
-      std::uint32_t* out = begin;
-      candidates<D>(b, stencil, kk, g, [&](std::uint32_t j) { *out++ = j; });
+      std::uint32_t* out = candidates<D>(b, stencil, kk, g, begin);
       sort_row(begin, out);
       const auto size = static_cast<std::uint32_t>(out - begin);
       rows.row[b.index[k]] = {cursor.page, cursor.used, size, 0};
