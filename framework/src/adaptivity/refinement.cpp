@@ -99,7 +99,7 @@ std::size_t split_particles(Particles& p, const std::vector<std::size_t>& parent
       }
     }
     // The kernel-weighted density and velocity at each child, where they are used: a reconstructed
-    // density replaces this one (the sums cost as much as the rest of the split together).
+    // density replaces this one (the sums were a third of the split's time in 3D).
     const bool density_needed = has_density && !reconstructed[k];
     if (!density_needed && !interpolate_velocity) continue;
     for (std::size_t c = 0; c < per_parent; ++c) {

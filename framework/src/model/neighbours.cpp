@@ -147,8 +147,9 @@ inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::in
 
 /// Writes the original index of each candidate j of binned particle k found by its own scan, in cell
 /// order, from `out` on (room for the whole stencil); returns the end. Each particle of the stencil is
-/// written and kept or overwritten, without a jump: about a quarter of a scan is kept, in no order a
-/// branch predictor could learn. Measured side by side: the adaptive band (tools/benchmarks) 1.08 times as
+/// written and kept or overwritten, without a jump (k itself is in its scan and never kept, so the
+/// last write stays inside the room): about a quarter of a scan is kept, in no order a branch
+/// predictor could learn. Measured side by side: the adaptive band (tools/benchmarks) 1.08 times as
 /// fast as with a jump, the uniform 3D lattice's build 1.05 times as slow.
 template <int D>
 inline std::uint32_t* candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g,
