@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -29,8 +30,8 @@ constexpr std::size_t kNeighbourPage = std::size_t(1) << 18;
 template <int D>
 struct Binned {
   std::vector<std::uint32_t> index;  ///< original index of the k-th particle
-  std::array<std::vector<double>, D> position;  ///< one array per axis (vectorises the count pass)
-  std::vector<double> h;
+  std::array<std::vector<double>, D> position;  ///< one array per axis (vectorises the distance tests)
+  std::vector<double> reach2;        ///< (support * h + skin)^2: a pair is listed if closer than the larger
   std::vector<std::int64_t> cell;    ///< D cell coordinates per particle, each in [0, extent)
   std::vector<std::int32_t> range;   ///< Reach::range of each particle
 };
@@ -123,16 +124,16 @@ struct Reach {
   }
 };
 
-/// Whether binned particles k and m are listed: |x_k - x_m|^2 < (support * max(h_k, h_m) + skin)^2.
+/// Whether binned particles k and m are listed: |x_k - x_m|^2 < (support * max(h_k, h_m) + skin)^2,
+/// the larger of their squared reaches (the reach grows with h, so it is the reach of the larger h).
 template <int D>
-inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m, const Reach& g) {
+inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m) {
   double r2 = 0.0;
   for (int a = 0; a < D; ++a) {
     double d = b.position[a][k] - b.position[a][m];
     r2 += d * d;
   }
-  double reach = g.support * std::max(b.h[k], b.h[m]) + g.skin;
-  return r2 < reach * reach;
+  return r2 < std::max(b.reach2[k], b.reach2[m]);
 }
 
 /// Whether binned particle m lies within `range` cells of binned particle k on every axis.
@@ -146,18 +147,40 @@ inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::in
 }
 
 /// Writes the original index of each candidate j of binned particle k found by its own scan, in cell
-/// order, from `out` on (room for the whole stencil); returns the end. Each particle of the stencil is
-/// written and kept or overwritten, without a jump (k itself is in its scan and never kept, so the
-/// last write stays inside the room): about a quarter of a scan is kept, in no order a branch
-/// predictor could learn. Measured side by side: the adaptive band (tools/benchmarks) 1.08 times as
-/// fast as with a jump, the uniform 3D lattice's build 1.05 times as slow.
+/// order, from `out` on (room for the whole stencil); returns the end. The particles of a run are
+/// taken in chunks, in two passes. The first computes |x_k - x_m|^2 minus the pair's squared reach
+/// for each, without a jump or a dependence between particles, so that it is vectorised (a compare
+/// is not, with SSE2 alone: its mask does not convert to an integer in vector registers). The
+/// difference is negative exactly when the pair is close: a difference of two doubles is zero only
+/// when they are equal. The second pass writes each particle and keeps it (the sign bit) or lets
+/// the next overwrite it. About a quarter of a scan is kept, in no order a branch predictor could
+/// learn. Side by side, one thread, the two passes took the 3D list build (bench_neighbours
+/// BM_BuildCellOrder) from 52 to 40 ms and the 2D one from 16.8 to 15.6 ms.
 template <int D>
-inline std::uint32_t* candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g,
-                                 std::uint32_t* out) {
+inline std::uint32_t* candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, std::uint32_t* out) {
+  constexpr std::uint32_t kChunk = 64;
+  double excess[kChunk];
+  double xk[D];
+  for (int a = 0; a < D; ++a) xk[a] = b.position[a][k];
+  const double reach2k = b.reach2[k];
   for (const Run run : stencil.runs)
-    for (std::uint32_t m = run.begin; m < run.end; ++m) {
-      *out = b.index[m];
-      out += (m != k) & close<D>(b, k, m, g);
+    for (std::uint32_t start = run.begin; start < run.end; start += kChunk) {
+      const int count = static_cast<int>(std::min(kChunk, run.end - start));
+      const double* __restrict x = b.position[0].data() + start;
+      const double* __restrict y = b.position[1].data() + start;
+      const double* __restrict z = b.position[D - 1].data() + start;
+      const double* __restrict reach2 = b.reach2.data() + start;
+      for (int q = 0; q < count; ++q) {
+        const double dx = xk[0] - x[q], dy = xk[1] - y[q], dz = D == 3 ? xk[D - 1] - z[q] : 0.0;
+        const double r2 = D == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
+        excess[q] = r2 - (reach2k > reach2[q] ? reach2k : reach2[q]);
+      }
+      if (k - start < static_cast<std::uint32_t>(count)) excess[k - start] = 0.0;  // k itself
+      const std::uint32_t* index = b.index.data() + start;
+      for (int q = 0; q < count; ++q) {
+        *out = index[q];
+        out += std::bit_cast<std::uint64_t>(excess[q]) >> 63;
+      }
     }
   return out;
 }
@@ -166,11 +189,10 @@ inline std::uint32_t* candidates(const Binned<D>& b, const Stencil<D>& stencil, 
 /// in its scan whose own, shorter scan does not reach k. Then k is m's candidate too (the test
 /// uses the larger h), and only k can list it for m.
 template <int D, class Give>
-inline void reverse_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, const Reach& g,
-                               Give&& give) {
+inline void reverse_candidates(const Binned<D>& b, const Stencil<D>& stencil, std::uint32_t k, Give&& give) {
   for (const Run run : stencil.runs)
     for (std::uint32_t m = run.begin; m < run.end; ++m)
-      if (m != k && !within<D>(b, k, m, b.range[m]) && close<D>(b, k, m, g)) give(m);
+      if (m != k && !within<D>(b, k, m, b.range[m]) && close<D>(b, k, m)) give(m);
 }
 
 /// Sorts a row by index: by insertion while that is cheap (particles stored in cell order, as
@@ -229,7 +251,7 @@ struct PageCursor {
 /// merged with them. Then j is in i's list iff i is in j's, and every pair closer than the larger
 /// reach is found by the scan of the particle with the larger reach.
 template <int D, class Grid>
-void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent, const Reach& g,
+void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 3>& extent,
            NeighbourList::Rows& rows) {
   const std::size_t n = b.index.size();
   const std::int64_t ni = static_cast<std::int64_t>(n);
@@ -253,13 +275,13 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
       std::size_t population = 0;
       for (const Run run : stencil.runs) population += run.end - run.begin;
       std::uint32_t* begin = cursor.room(population);
-      std::uint32_t* out = candidates<D>(b, stencil, kk, g, begin);
+      std::uint32_t* out = candidates<D>(b, stencil, kk, begin);
       sort_row(begin, out);
       const auto size = static_cast<std::uint32_t>(out - begin);
       rows.row[b.index[k]] = {cursor.page, cursor.used, size, 0};
       cursor.used += size;
       if (range > shortest)
-        reverse_candidates<D>(b, stencil, kk, g, [&](std::uint32_t m) { gives.emplace_back(b.index[m], b.index[k]); });
+        reverse_candidates<D>(b, stencil, kk, [&](std::uint32_t m) { gives.emplace_back(b.index[m], b.index[k]); });
     }
 #pragma omp critical(adaptsph_neighbour_given)
     given.insert(given.end(), gives.begin(), gives.end());
@@ -293,7 +315,7 @@ void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double*
   const std::size_t n = order.size();
   b.index = order;
   for (auto& axis : b.position) axis.resize(n);
-  b.h.resize(n);
+  b.reach2.resize(n);
   b.range.resize(n);
   b.cell.resize(n * D);
   const std::int64_t ni = static_cast<std::int64_t>(n);
@@ -304,7 +326,8 @@ void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double*
       b.position[a][k] = x[i * D + a];
       b.cell[k * D + a] = cell[i * D + a];
     }
-    b.h[k] = h[i];
+    const double reach = g.support * h[i] + g.skin;
+    b.reach2[k] = reach * reach;
     b.range[k] = static_cast<std::int32_t>(g.range(h[i]));
   }
 }
@@ -345,7 +368,7 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
   }
   Binned<D> b;
   gather<D>(b, order, x, h, cell, g);
-  query<D>(grid, b, extent, g, *out.rows);
+  query<D>(grid, b, extent, *out.rows);
 }
 
 template <int D>
@@ -397,7 +420,7 @@ void build_list(const double* x, const double* h, std::size_t n, const Reach& g,
     }
     Binned<D> b;
     gather<D>(b, order, x, h, cell, g);
-    query<D>(grid, b, extent, g, *out.rows);
+    query<D>(grid, b, extent, *out.rows);
   } else if (box_cells < umax) {
     PackedKey key;
     key.ex = static_cast<std::uint64_t>(extent[0]);
