@@ -406,6 +406,42 @@ TEST(TorusMembraneAdaptive, RefinesTheFootprintFirstAndKeepsTheEnergy) {
   EXPECT_GT(adaptive.rebound, 0.3 * 1.0);  // v0 = 1 m/s
 }
 
+// The deck's coarsening at rest (at_rest = true, coarsen_ratio = 1): families merge back once every
+// child is slower than rest_speed and below the refinement threshold. With the paper's tenth of the
+// threshold nothing merges on this membrane (docs/dynamic-scenes.md: the splits leave a residual
+// stress above it). Measured at 1.5 mm: contact 1.54-5.16 ms, 704 children, the first merge at
+// 5.74 ms, 56 of the 88 families merged by 10 ms. The bound of a third of the families was set
+// after seeing that; the rest are physics: nothing merges while the torus touches, merging at rest
+// moves no kinetic energy, and mass is kept.
+TEST(TorusMembraneAdaptive, CoarsensAtRestAfterTheTorusHasLeft) {
+  Table t = run_deck("torus-membrane-adaptive.deck", "torus-at-rest",
+                     "dx=1.5mm at_rest=true coarsen_ratio=1 Outputs/particles/interval=1s Outputs/meshes/interval=1s");
+  ASSERT_GT(t.rows.size(), 100u);
+  std::size_t last_contact = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i)
+    if (t.at(i, "Contact/torus/contacts") > 0) last_contact = i;
+  ASSERT_GT(last_contact, 0u) << "the torus never touched";
+  ASSERT_LT(last_contact + 1, t.rows.size()) << "the torus is still in contact at the end";
+  const std::size_t end = t.rows.size() - 1;
+  const double families = t.at(end, "refinement/children_total") / 8, merges = t.at(end, "coarsening/merges_total");
+  double rebound = 0, e0 = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) rebound = std::max(rebound, t.at(i, "Bodies/torus/velocity_z"));
+  for (const char* c : {"kinetic_energy", "internal_energy", "Bodies/torus/kinetic_energy", "Bodies/torus/potential_energy"})
+    e0 += t.at(0, c);
+  std::size_t first_merge = 0;
+  while (first_merge < t.rows.size() && t.at(first_merge, "coarsening/merges_total") == 0) ++first_merge;
+  std::printf("[ measured ] contact until %.3f ms, first merge at %.3f ms, %.0f of %.0f families merged by %.1f ms; "
+              "kinetic energy change of the merges %.2e E0; rebound %.3f m/s\n",
+              1e3 * t.at(last_contact, "time"), first_merge < t.rows.size() ? 1e3 * t.at(first_merge, "time") : -1.0, merges,
+              families, 1e3 * t.at(end, "time"), t.at(end, "coarsening/kinetic_energy_change_total") / e0, rebound);
+  EXPECT_GT(families, 0);
+  EXPECT_EQ(t.at(last_contact, "coarsening/merges_total"), 0) << "families merged while the torus touched";
+  EXPECT_GE(merges, families / 3);
+  EXPECT_LT(std::abs(t.at(end, "coarsening/kinetic_energy_change_total")), 1e-3 * e0);
+  EXPECT_NEAR(t.at(end, "mass"), t.at(0, "mass"), 1e-12 * t.at(0, "mass"));
+  EXPECT_GT(rebound, 0.3 * 1.0);  // v0 = 1 m/s
+}
+
 // The same block pressed into the floor (its bottom layer 0.3 dx from it, inside R = dx / 2) and
 // split whole at the end of the first step. With reference_spacing each particle's distance counts
 // from its own surface, so the 4 children under each bottom particle have their parent's surface
