@@ -33,14 +33,9 @@ class ImposedMotion : public Module {
     selection_.resolve(sim.particles);
     if (selection_.size() == 0)
       throw errors_.block_error("selects no particles; check 'groups' and 'region'");
-    const Particles& p = sim.particles;
-    const int dim = p.dimension();
-    const double* x = x_.in(p);
-    start_.assign(dim, 0.0);
-    for (std::size_t i : selection_.indices(sim.particles))
-      for (int d = 0; d < dim; ++d) start_[d] += x[i * dim + d];
-    for (auto& s : start_) s /= static_cast<double>(selection_.size());
-    // Adaptivity leaves these particles alone: their ids are what this condition follows.
+    start_ = centre(sim.particles);
+    // Adaptivity leaves imposed particles alone unless [Refinement] refine_imposed is set; then
+    // their children, which copy this flag, stay selected too (ParticleSelection follows them).
     double* imposed = imposed_.in(sim.particles);
     for (std::size_t i : selection_.indices(sim.particles)) imposed[i] = 1.0;
     impose(sim, sim.time);
@@ -79,20 +74,32 @@ class ImposedMotion : public Module {
     Particles& p = sim.particles;
     const int dim = p.dimension();
     const char* axis[] = {"x", "y", "z"};
-    std::vector<double> force(dim, 0.0), centre(dim, 0.0);
-    const double* x = x_.in(p);
+    std::vector<double> force(dim, 0.0);
     const double* a = a_.in(p);
     const double* m = m_.in(p);
-    const auto& idx = selection_.indices(p);
-    for (std::size_t i : idx)
-      for (int d = 0; d < dim; ++d) {
-        force[d] += m[i] * a[i * dim + d];
-        centre[d] += x[i * dim + d];
-      }
+    for (std::size_t i : selection_.indices(p))
+      for (int d = 0; d < dim; ++d) force[d] += m[i] * a[i * dim + d];
+    const std::vector<double> now = centre(p);
     for (int d = 0; d < dim; ++d) {
       sim.monitors[block_ + "/force_" + axis[d]] = force[d];
-      sim.monitors[block_ + "/displacement_" + axis[d]] = idx.empty() ? 0.0 : centre[d] / idx.size() - start_[d];
+      sim.monitors[block_ + "/displacement_" + axis[d]] = now[d] - start_[d];
     }
+  }
+
+  // The centre of mass of the selected particles: a split (the children's masses and offsets
+  // balance about their parent) leaves it where it was.
+  std::vector<double> centre(const Particles& p) {
+    const int dim = p.dimension();
+    const double* x = x_.in(p);
+    const double* m = m_.in(p);
+    std::vector<double> c(dim, 0.0);
+    double mass = 0.0;
+    for (std::size_t i : selection_.indices(p)) {
+      mass += m[i];
+      for (int d = 0; d < dim; ++d) c[d] += m[i] * x[i * dim + d];
+    }
+    for (double& v : c) v = mass > 0.0 ? v / mass : 0.0;
+    return c;
   }
 
   ParticleSelection selection_;

@@ -129,6 +129,27 @@ TEST(RefinementRun, ImposedParticlesAreNeverSplit) {
   EXPECT_EQ(n[1], 800 - 200 + 200 * 4);
 }
 
+// With refine_imposed the held particles are split too, and their children stay held: the hold
+// follows them (ParticleSelection) and they copy the imposed flag. The spinning plate pulls on
+// the hold; its centre of mass (which a split keeps) must not move: 1.8e-16 m measured, round-off.
+// Were the children not followed, the hold would select none of them, leave them free and report
+// a jump of its whole centre (measured so: 1.75e-2 m).
+TEST(RefinementRun, ImposedParticlesAreSplitWithRefineImposedAndStayHeld) {
+  std::string deck = write_deck("fixed-refined.deck", "spinning-refined.deck",
+                                {{"[Conditions]\n", "[Conditions]\n  [hold]\n    type = fixed\n    region = 'x > 0.75 * W'\n  []\n"}});
+  DeckRun r = run_deck(deck, "fixed-refined", "Problem/max_steps=20 Refinement/refine_imposed=true");
+  ASSERT_EQ(r.status, 0) << r.log;
+  Table t = read_csv(r.out / "history.csv");
+  auto n = t.column("particles");
+  ASSERT_GE(n.size(), 3u);
+  EXPECT_EQ(n[1], 800 - 400 + 400 * 4) << "the held particles are split with the rest of the right half";
+  double moved = 0.0;
+  for (const char* c : {"Conditions/hold/displacement_x", "Conditions/hold/displacement_y"})
+    for (double d : t.column(c)) moved = std::max(moved, std::abs(d));
+  std::printf("[measured] largest displacement of the hold's centre of mass: %.2e m\n", moved);
+  EXPECT_LT(moved, 1e-15);
+}
+
 TEST(RefinementCheck, ACriterionOnAFieldNoModuleWritesIsRefused) {
   // Without a strength model nothing writes von_mises.
   std::string deck = write_deck("no-stress.deck", "spinning-refined.deck",

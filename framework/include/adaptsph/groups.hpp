@@ -31,8 +31,9 @@ class ADAPTSPH_API GroupSelection {
 /// Adds `groups` and an optional `region` (an expression of x, y, z, nonzero inside) to a schema.
 ADAPTSPH_API void add_selection_params(Schema& schema, const std::string& what);
 
-/// A fixed set of particles: those of the groups that lie inside the region at setup. Followed by
-/// id, so it stays right when particles are inserted or removed.
+/// A fixed set of particles: those of the groups that lie inside the region at setup, and the
+/// children refinement makes of them. Followed by id, so it stays right when particles are
+/// inserted or removed.
 class ADAPTSPH_API ParticleSelection {
  public:
   ParticleSelection() = default;
@@ -41,6 +42,8 @@ class ADAPTSPH_API ParticleSelection {
   void resolve(const Particles& particles);
   /// Indices of the selected particles now.
   const std::vector<std::size_t>& indices(const Particles& particles);
+  /// How many ids it follows: those selected at setup and the children made of them since
+  /// (retired parents included).
   std::size_t size() const { return ids_.size(); }
 
  private:

@@ -172,7 +172,7 @@ const Schema& refinement_schema() {
   static const Schema s = [] {
     Schema s("framework", "Refinement",
              "Adaptive refinement (paper Sect. 3.1): particles the criteria mark are split by the pattern. "
-             "Particles whose motion a condition imposes are never refined.");
+             "Particles whose motion a condition imposes are not refined unless refine_imposed is set.");
     s.choice("combine", {"any", "all"}, "refine where any criterion asks, or only where all of them do")
         .optional("any");
     add_groups_param(s, "that may be refined");
@@ -180,6 +180,10 @@ const Schema& refinement_schema() {
     s.real("min_smoothing_length", dim::length, "no child gets a smaller h than this").optional("0").at_least(0);
     s.real("min_mass", dim::mass, "no child gets a smaller mass than this").optional("0").at_least(0);
     s.integer("every", "check the criteria every this many steps").optional("1").at_least(1);
+    s.boolean("refine_imposed",
+              "also split particles whose motion a condition imposes (a clamp, a grip) when the criteria mark them: "
+              "their children keep the condition; a refined body then meets its support at its own resolution")
+        .optional("false");
     s.choice("child_velocity", {"copy", "interpolate"},
              "copy the parent's velocity (conserves momentum, angular momentum and kinetic energy exactly; the "
              "paper's choice) or interpolate it at each child's position (does not conserve them)")
@@ -211,6 +215,7 @@ class Refinement : public Module {
     min_h_ = params.real("min_smoothing_length");
     min_mass_ = params.real("min_mass");
     every_ = params.integer("every");
+    refine_imposed_ = params.boolean("refine_imposed");
     options_.velocity = params.string("child_velocity") == "copy" ? ChildVelocity::copy : ChildVelocity::interpolate;
     options_.stress = params.string("child_stress") == "linear" ? ChildStress::linear : ChildStress::copy;
   }
@@ -262,7 +267,7 @@ class Refinement : public Module {
     const double min_lambda = *std::min_element(pattern_->lambda.begin(), pattern_->lambda.end());
     std::vector<std::size_t> parents;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!combined[i] || !groups_.contains(p.group[i]) || (imposed && imposed[i] != 0.0)) continue;
+      if (!combined[i] || !groups_.contains(p.group[i]) || (!refine_imposed_ && imposed && imposed[i] != 0.0)) continue;
       if (p.level[i] >= max_level_ || pattern_->alpha * h[i] < min_h_ || min_lambda * m[i] < min_mass_) continue;
       parents.push_back(i);
     }
@@ -299,7 +304,7 @@ class Refinement : public Module {
   std::vector<const RefinementCriterion*> criteria_;
   GroupSelection groups_;
   const SplitPattern* pattern_;
-  bool all_ = false;
+  bool all_ = false, refine_imposed_ = false;
   int max_level_ = 1;
   double min_h_ = 0.0, min_mass_ = 0.0;
   long long every_ = 1;

@@ -46,10 +46,16 @@ void ParticleSelection::resolve(const Particles& p) {
 const std::vector<std::size_t>& ParticleSelection::indices(const Particles& p) {
   if (indexed_revision_ != p.revision()) {
     // Particles were inserted or removed since the last look-up (a step may add as many as it
-    // removes): find ours by id again.
+    // removes): find ours by id again. A child of one of ours (its origin is the parent's id) is
+    // ours too, and so are its own children later: a split clamp stays clamped.
     indices_.clear();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (ids_.count(p.id[i])) indices_.push_back(i);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!ids_.count(p.id[i])) {
+        if (p.origin[i] == p.id[i] || !ids_.count(p.origin[i])) continue;
+        ids_.insert(p.id[i]);
+      }
+      indices_.push_back(i);
+    }
     indexed_revision_ = p.revision();
   }
   return indices_;
