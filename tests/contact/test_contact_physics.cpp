@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -440,6 +441,38 @@ TEST(TorusMembraneAdaptive, CoarsensAtRestAfterTheTorusHasLeft) {
   EXPECT_LT(std::abs(t.at(end, "coarsening/kinetic_energy_change_total")), 1e-3 * e0);
   EXPECT_NEAR(t.at(end, "mass"), t.at(0, "mass"), 1e-12 * t.at(0, "mass"));
   EXPECT_GT(rebound, 0.3 * 1.0);  // v0 = 1 m/s
+}
+
+// The adaptive runs on the 1.5 mm lattice (children at 0.75 mm) against the uniform lattice at the
+// children's spacing, to 6 ms (the torus has left by 5.2 ms). Measured: uniform 0.75 mm 0.692 m/s,
+// dent 0.806 mm; the deck as it is 0.615 m/s (-11 %) and 0.920 mm (+14 %), further from it than
+// the uniform 1.5 mm lattice (0.652, 0.865): its splits come under load and its clamp stays coarse
+// (docs/dynamic-scenes.md, "What limits the adaptive run"). Split early (refine_stress = 0.02 MPa)
+// with the clamp refined as well: 0.667 m/s (-3.6 %) and 0.839 mm (+4.1 %). The tolerances, 15 % /
+// 20 % for the deck and 6 % for the early split, were set after seeing these figures: they hold
+// what the adaptive runs reach today, so that a change that makes them worse fails.
+TEST(TorusMembraneAdaptive, ReboundAndDentAgainstTheLatticeOfTheChildren) {
+  const std::string common = "Problem/end_time=6ms Outputs/particles/interval=1s Outputs/meshes/interval=1s";
+  auto rebound_and_dent = [](const Table& h) {
+    double rebound = 0, lowest = 0;
+    for (std::size_t i = 0; i < h.rows.size(); ++i) {
+      rebound = std::max(rebound, h.at(i, "Bodies/torus/velocity_z"));
+      lowest = std::min(lowest, h.at(i, "Bodies/torus/displacement_z"));
+    }
+    return std::pair<double, double>{rebound, -lowest - 1.5e-3};  // the deck's gap: contact begins 1.5 mm down
+  };
+  const auto [fine_v, fine_dent] = rebound_and_dent(run_deck("torus-membrane.deck", "torus-fine", "dx=0.75mm " + common));
+  const auto [deck_v, deck_dent] = rebound_and_dent(run_deck("torus-membrane-adaptive.deck", "torus-adaptive-6ms", "dx=1.5mm " + common));
+  const auto [early_v, early_dent] = rebound_and_dent(run_deck(
+      "torus-membrane-adaptive.deck", "torus-early", "dx=1.5mm refine_stress=0.02MPa Refinement/refine_imposed=true " + common));
+  std::printf("[ measured ] rebound and dent: uniform 0.75 mm %.3f m/s, %.3f mm; adaptive %.3f m/s (%+.1f %%), %.3f mm "
+              "(%+.1f %%); split early with the clamp %.3f m/s (%+.1f %%), %.3f mm (%+.1f %%)\n",
+              fine_v, 1e3 * fine_dent, deck_v, 100 * (deck_v / fine_v - 1), 1e3 * deck_dent, 100 * (deck_dent / fine_dent - 1),
+              early_v, 100 * (early_v / fine_v - 1), 1e3 * early_dent, 100 * (early_dent / fine_dent - 1));
+  EXPECT_NEAR(deck_v / fine_v, 1.0, 0.15);
+  EXPECT_NEAR(deck_dent / fine_dent, 1.0, 0.20);
+  EXPECT_NEAR(early_v / fine_v, 1.0, 0.06);
+  EXPECT_NEAR(early_dent / fine_dent, 1.0, 0.06);
 }
 
 // The same block pressed into the floor (its bottom layer 0.3 dx from it, inside R = dx / 2) and
