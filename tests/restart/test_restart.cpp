@@ -278,6 +278,10 @@ const Scene kPlastic{"verification/tension-plastic.deck", "dx=2mm Outputs/histor
 const Scene kAdaptive{"tensile-conservation/tensile-conservation.deck", "", 1700};
 // The stream reaches the disc at ~4000 steps and leaves it after ~8000: step 5000 is mid-contact.
 const Scene kContact{"contact/rigid-impact.deck", "", 5000};
+// The clamped beam split whole twice (steps 1 and 2, clamp included): the clamp must hold the
+// grandchildren after the restart too, whose parents it has not seen in this process.
+const Scene kSplitClamp{"adaptivity/bent-beam-refined.deck",
+                        "t_refine=0 zone=30mm Refinement/max_level=2 Refinement/refine_imposed=true", 5};
 
 TEST(Continuation, ElasticPlasticOneThread) { expect_continuation_identical(kPlastic, 1); }
 TEST(Continuation, ElasticPlasticTwoThreads) { expect_continuation_identical(kPlastic, 2); }
@@ -285,6 +289,7 @@ TEST(Continuation, RefiningAndCoarseningOneThread) { expect_continuation_identic
 TEST(Continuation, RefiningAndCoarseningTwoThreads) { expect_continuation_identical(kAdaptive, 2); }
 TEST(Continuation, RigidBodyContactOneThread) { expect_continuation_identical(kContact, 1); }
 TEST(Continuation, RigidBodyContactTwoThreads) { expect_continuation_identical(kContact, 2); }
+TEST(Continuation, SplitClampOneThread) { expect_continuation_identical(kSplitClamp, 1); }
 
 // --- 2. What a restart may change ----------------------------------------------------------------
 

@@ -46,12 +46,23 @@ void ParticleSelection::resolve(const Particles& p) {
 const std::vector<std::size_t>& ParticleSelection::indices(const Particles& p) {
   if (indexed_revision_ != p.revision()) {
     // Particles were inserted or removed since the last look-up (a step may add as many as it
-    // removes): find ours by id again. A child of one of ours (its origin is the parent's id) is
-    // ours too, and so are its own children later: a split clamp stays clamped.
+    // removes): find ours by id again. A descendant of one of ours is ours too, so a split clamp
+    // stays clamped: its parent is its origin, and a parent split since is found among the retired
+    // (a restarted run has not seen the generations between).
+    auto descends = [&](std::int64_t id, std::int64_t parent) {
+      while (parent != id) {
+        if (ids_.count(parent)) return true;
+        const auto it = p.retired.find(parent);
+        if (it == p.retired.end()) return false;
+        id = parent;
+        parent = it->second.origin;
+      }
+      return false;
+    };
     indices_.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!ids_.count(p.id[i])) {
-        if (p.origin[i] == p.id[i] || !ids_.count(p.origin[i])) continue;
+        if (!descends(p.id[i], p.origin[i])) continue;
         ids_.insert(p.id[i]);
       }
       indices_.push_back(i);
