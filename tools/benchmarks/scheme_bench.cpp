@@ -140,11 +140,12 @@ void report(benchmark::State& state, const Scene& s) {
 // ---- adaptivity, against BM_Forces on the same lattice ----
 
 /// Splits every tenth particle of the lattice with the cubical pattern (equal masses) in one
-/// call, as the refinement stage does. The lattice is copied back outside the timing, either with
-/// room for the children (`room`: the arrays have grown before, as they have after the first
-/// refinement of a run) or without (the arrays must grow: fresh memory, whose page faults cost
-/// much on virtual machines). `rebuild` adds what the stage does next, storing the particles in
-/// cell order, and the neighbour-list rebuild the changed particle set forces at the next step.
+/// call, as the refinement stage does. The lattice is copied back outside the timing, either into
+/// the same particle set and list each time (`room`: their arrays have held the children before,
+/// as a run's have after its first refinement, and the allocator keeps its memory) or into a new
+/// one (the arrays must grow: fresh memory, whose page faults cost much on virtual machines).
+/// `rebuild` adds what the stage does next, storing the particles in cell order, and the
+/// neighbour-list rebuild the changed particle set forces at the next step.
 /// The cubical pattern with equal masses, alpha = 0.85.
 SplitPattern cubical(int d) {
   SplitPattern pattern;
@@ -169,11 +170,17 @@ void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild)
   Scene& s = lattice(d);
   const SplitPattern pattern = cubical(d);
   const std::vector<std::size_t> parents = every_tenth(s.sim->particles.size());
+  Particles kept;  // `room`: copied into, so its arrays keep their size from one split to the next
+  NeighbourList kept_list;
   for (auto _ : state) {
     state.PauseTiming();
-    Particles p = s.sim->particles;
-    if (room) p.reserve(p.size() + parents.size() * pattern.offsets.size());
-    NeighbourList nl = s.sim->neighbours;
+    Particles fresh;
+    NeighbourList fresh_list;
+    Particles& p = room ? kept : fresh;
+    NeighbourList& nl = room ? kept_list : fresh_list;
+    p = s.sim->particles;
+    p.reserve(p.size() + parents.size() * pattern.offsets.size());
+    nl = s.sim->neighbours;
     state.ResumeTiming();
     split_particles(p, parents, pattern, *s.sim->kernel(), nl, {});
     if (rebuild) {
@@ -235,11 +242,13 @@ void BM_Coarsen10Percent(benchmark::State& state, int d, bool rebuild, bool chec
   MergeOptions options;
   if (!checked) options.angular_momentum_tolerance = 1e300;
   MergeReport last;
+  Particles p;  // copied into, so its arrays keep their size from one merge to the next, as a run's do
+  NeighbourList nl;
   for (auto _ : state) {
     state.PauseTiming();
-    Particles p = s.sim->particles;
+    p = s.sim->particles;
     p.reserve(p.size() + sets.size());
-    NeighbourList nl = s.sim->neighbours;
+    nl = s.sim->neighbours;
     state.ResumeTiming();
     last = merge_particles(p, sets, *s.sim->kernel(), options);
     if (rebuild) {
