@@ -179,7 +179,7 @@ void BM_Refine10Percent(benchmark::State& state, int d, bool room, bool rebuild)
     Particles& p = room ? kept : fresh;
     NeighbourList& nl = room ? kept_list : fresh_list;
     p = s.sim->particles;
-    p.reserve(p.size() + parents.size() * pattern.offsets.size());
+    if (room) p.reserve(p.size() + parents.size() * pattern.offsets.size());
     nl = s.sim->neighbours;
     state.ResumeTiming();
     split_particles(p, parents, pattern, *s.sim->kernel(), nl, {});
