@@ -468,6 +468,22 @@ TEST(NeighbourListUpdate, KeepsTheListWhenNothingMoved) {
   EXPECT_EQ(list.builds(), 1u);
 }
 
+// build_seconds() is what adaptsph-bench reports as the builds' share of a step: it grows with each
+// build and only then.
+TEST(NeighbourListUpdate, BuildSecondsCountBuildsOnly) {
+  Particles p = random_set(3, 20000, 25.0, 0.5, 1.0, 22);
+  NeighbourList list;
+  EXPECT_EQ(list.build_seconds(), 0.0);
+  list.update(p);
+  const double one = list.build_seconds();
+  EXPECT_GT(one, 0.0);
+  EXPECT_FALSE(list.update(p));
+  EXPECT_EQ(list.build_seconds(), one);
+  list.build(p);
+  EXPECT_GT(list.build_seconds(), one);
+  EXPECT_EQ(list.builds(), 2u);
+}
+
 TEST(NeighbourListUpdate, RebuildsAfterAMoveBeyondHalfTheSkin) {
   Particles p = random_set(3, 1000, 9.0, 0.5, 1.0, 22);
   NeighbourList list;

@@ -157,12 +157,16 @@ class StepClock : public Module {
       std::ostream null(nullptr);
       if (scheduler_) scheduler_->report_timing(null, setup_csv_);
       first_step_ = sim.step;
+      builds_first_ = sim.neighbours.builds();
+      build_seconds_first_ = build_seconds_at_forces_ = sim.neighbours.build_seconds();
       cpu_first_ = cpu_seconds();
       first_ = clock::now();
       snapshot_seconds_ = std::chrono::duration<double>(first_ - now).count();
       now = first_;
     } else {
       particle_steps_ += static_cast<double>(sim.particles.size());
+      // Builds since this step's force evaluation began: asked for by refinement or coarsening.
+      build_seconds_after_forces_ += sim.neighbours.build_seconds() - build_seconds_at_forces_;
     }
     last_ = now;
     cpu_last_ = cpu_seconds();
@@ -170,7 +174,17 @@ class StepClock : public Module {
     particles_ = sim.particles.size();
     neighbours_ = sim.neighbours.pair_count();
     list_builds_ = sim.neighbours.builds();
+    build_seconds_ = sim.neighbours.build_seconds();
   }
+  /// Called at the density stage, after the neighbour search stage of the step.
+  void forces_begin(const Simulation& sim) {
+    if (calls_ > 0) build_seconds_at_forces_ = sim.neighbours.build_seconds();
+  }
+  /// The list builds of the steps: how many, their seconds, and the seconds of those done after
+  /// the force evaluation (inside refinement and coarsening, which changed the particle set).
+  std::uint64_t step_builds() const { return list_builds_ - builds_first_; }
+  double step_build_seconds() const { return build_seconds_ - build_seconds_first_; }
+  double build_seconds_after_forces() const { return build_seconds_after_forces_; }
   StepClock(const Scheduler* scheduler, fs::path setup_csv) : scheduler_(scheduler), setup_csv_(std::move(setup_csv)) {}
   /// User + system time of all threads.
   static double cpu_seconds() {
@@ -187,13 +201,25 @@ class StepClock : public Module {
   double particle_steps_ = 0.0;
   double snapshot_seconds_ = 0.0;  ///< the first call's CSV, outside the steps' wall time
   std::size_t particles_ = 0, neighbours_ = 0;
-  std::uint64_t list_builds_ = 0;
+  std::uint64_t list_builds_ = 0, builds_first_ = 0;
+  double build_seconds_ = 0.0, build_seconds_first_ = 0.0, build_seconds_at_forces_ = 0.0,
+         build_seconds_after_forces_ = 0.0;
 
  private:
   const Scheduler* scheduler_;
   fs::path setup_csv_;
   clock::time_point first_, last_;
   double cpu_first_ = 0.0, cpu_last_ = 0.0;
+};
+
+/// Tells the step clock where the force evaluation of a step begins (the density stage).
+class ForcesProbe : public Module {
+ public:
+  explicit ForcesProbe(StepClock& clock) : clock_(clock) {}
+  void run(Stage, Simulation& sim) override { clock_.forces_begin(sim); }
+
+ private:
+  StepClock& clock_;
 };
 
 struct RunResult {
@@ -206,6 +232,9 @@ struct RunResult {
   std::size_t particles = 0;
   double neighbours = 0.0;   // candidates per particle at the end
   std::uint64_t list_builds = 0;
+  std::uint64_t step_builds = 0;      // builds in the steps
+  double build_seconds = 0.0;         // their wall time
+  double build_seconds_adaptivity = 0.0;  // of which after the force evaluation (refinement, coarsening)
   int dimension = 0;
   // From timing.csv, less the set-up's share: seconds per module label over the steps alone.
   std::vector<std::pair<std::string, double>> module_seconds;
@@ -243,6 +272,10 @@ RunResult run_once(const Deck& base, const Options& o, const fs::path& out_dir) 
   ModuleDeclaration d;
   d.runs_at(Stage::output);
   plan->scheduler.add(clock, d, "adaptsph-bench/step clock");
+  ForcesProbe probe(clock);
+  ModuleDeclaration dp;
+  dp.runs_at(Stage::density);
+  plan->scheduler.add(probe, dp, "adaptsph-bench/forces probe");
 
   std::ostringstream log;
   auto start = StepClock::clock::now();
@@ -260,6 +293,9 @@ RunResult run_once(const Deck& base, const Options& o, const fs::path& out_dir) 
   r.rate = r.step_seconds > 0 ? clock.particle_steps_ / r.step_seconds : 0.0;
   r.neighbours = clock.particles_ ? static_cast<double>(clock.neighbours_) / static_cast<double>(clock.particles_) : 0.0;
   r.list_builds = clock.list_builds_;
+  r.step_builds = clock.step_builds();
+  r.build_seconds = clock.step_build_seconds();
+  r.build_seconds_adaptivity = clock.build_seconds_after_forces();
   auto read_csv = [](const fs::path& file) {
     std::vector<std::pair<std::string, double>> rows;
     std::ifstream csv(file);
@@ -374,6 +410,21 @@ int bench_scene(const Options& o, const std::string& scene_name) {
             << 100 * (mod_step - pair_step) / wall << " %) + outside modules " << std::setprecision(3)
             << 1e3 * (wall - mod_step) << " ms (" << std::setprecision(1) << 100 * (wall - mod_step) / wall
             << " %); wall / pair loops = " << std::setprecision(3) << wall / pair_step << std::defaultfloat << '\n';
+  // Adaptivity (the refinement and coarsening stages) and the list builds wherever they ran: those
+  // after the force evaluation are inside the adaptivity stages.
+  double adaptivity = 0.0;
+  for (const auto& [label, sec] : med.module_seconds)
+    if (label.rfind("refinement ", 0) == 0 || label.rfind("coarsening ", 0) == 0) adaptivity += sec;
+  const double builds_step = med.build_seconds / steps, inside = med.build_seconds_adaptivity / steps;
+  std::cout << std::fixed << std::setprecision(3) << "neighbour list builds: " << med.step_builds << " in "
+            << med.steps << " steps, " << 1e3 * builds_step << " ms/step (" << std::setprecision(1)
+            << 100 * builds_step / wall << " %)";
+  if (adaptivity > 0.0)
+    std::cout << std::setprecision(3) << ", of which " << 1e3 * inside
+              << " ms/step inside refinement and coarsening; adaptivity (the refinement and coarsening stages) "
+              << 1e3 * adaptivity / steps << " ms/step (" << std::setprecision(1) << 100 * adaptivity / steps / wall
+              << " %), " << std::setprecision(3) << 1e3 * (adaptivity / steps - inside) << " ms/step without those builds";
+  std::cout << std::defaultfloat << '\n';
   std::cout << "\nscene " << scene.name << ", " << threads << " thread" << (threads == 1 ? "" : "s") << ", median of "
             << runs.size() << ": " << sci(median) << " particle-steps/s, " << sci(median / threads)
             << " particle-steps/s/core (" << sci(median_cpu) << " per CPU-second); peak memory " << std::fixed << std::setprecision(1) << peak << " MiB"

@@ -94,6 +94,9 @@ class ADAPTSPH_API NeighbourList {
   std::size_t particle_count() const { return rows_.row.size(); }
   std::size_t pair_count() const { return pairs_; }
   std::uint64_t builds() const { return builds_; }
+  /// Wall time of all builds so far, in seconds (whoever asked for them: the neighbour search
+  /// stage, or refinement and coarsening, which change the particle set).
+  double build_seconds() const { return build_seconds_; }
   const Settings& settings() const { return settings_; }
   /// Bound on listed distances at the last build: support * h_max + skin_length().
   double search_radius() const { return built_radius_; }
@@ -114,6 +117,7 @@ class ADAPTSPH_API NeighbourList {
   double cell_size_ = 0.0;
   double skin_length_ = 0.0;
   std::uint64_t builds_ = 0;
+  double build_seconds_ = 0.0;
 };
 
 /// Stores the particles in list.cell_order() unless they are already; true if it moved them.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -527,6 +528,7 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const Particles& particles)
 }
 
 void NeighbourList::build(const Particles& particles) {
+  const auto start = std::chrono::steady_clock::now();
   const Lengths l = lengths_for(particles, settings_);
   const std::size_t n = particles.size();
   const int d = particles.dimension();
@@ -559,6 +561,7 @@ void NeighbourList::build(const Particles& particles) {
   built_ids_ = particles.id;
   built_dimension_ = d;
   ++builds_;
+  build_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool NeighbourList::update(const Particles& particles) {
