@@ -534,7 +534,16 @@ TEST(NeighbourListUpdate, RebuildsAfterAppendOrRemove) {
   p.append(1);
   EXPECT_EQ(p.size(), 400u);
   EXPECT_TRUE(list.update(p));
-  EXPECT_EQ(list.builds(), 4u);
+  check(list, p);
+  // The first build, then patches: the appended particles have h = 0, below the largest.
+  EXPECT_EQ(list.builds(), 1u);
+  EXPECT_EQ(list.patches(), 3u);
+  NeighbourList built({2.0, 0.1, false});
+  built.update(p);
+  p.append(1);
+  EXPECT_TRUE(built.update(p));
+  EXPECT_EQ(built.builds(), 2u) << "patch = false: every change rebuilds";
+  EXPECT_EQ(built.patches(), 0u);
 }
 
 TEST(NeighbourListUpdate, SmallMovesKeepEveryTruePair) {
@@ -566,6 +575,162 @@ TEST(NeighbourListUpdate, SmallMovesKeepEveryTruePair) {
     }
     EXPECT_EQ(list.builds(), 1u);
   }
+}
+
+// --- patches (update() after the particle set changed) ---
+
+namespace {
+
+/// Every true pair among the particles listed both ways, rows sorted without duplicates or self
+/// pairs, upper() the tail of j > i, pair_count() the total: what a patched list must hold (its
+/// listed distances are bounded at each particle's own reference, which the test does not know).
+void check_complete(const NeighbourList& list, const Particles& p) {
+  const std::size_t n = p.size();
+  ASSERT_EQ(list.particle_count(), n);
+  const double* x = p.field("position").data.data();
+  const double* h = p.field("h").data.data();
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto nb = list.of(i), up = list.upper(i);
+    total += nb.size();
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      ASSERT_LT(nb[k], n);
+      ASSERT_NE(nb[k], i);
+      if (k > 0) {
+        ASSERT_LT(nb[k - 1], nb[k]) << "row " << i << " not sorted";
+      }
+      ASSERT_EQ(nb[k] > i, k >= nb.size() - up.size()) << "upper(" << i << ")";
+      ASSERT_TRUE(listed(list, nb[k], i)) << "pair " << i << "-" << nb[k] << " listed one way only";
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i && is_true_pair(x, h, p.dimension(), i, j, list.settings().support)) {
+        ASSERT_TRUE(listed(list, i, j)) << "true pair " << i << "-" << j << " missing, r = " << std::sqrt(dist2(p, i, j));
+      }
+    }
+  }
+  EXPECT_EQ(total, list.pair_count());
+}
+
+/// Moves every particle by `step` in a random direction.
+void shake(Particles& p, double step, std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int d = p.dimension();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::array<double, 3> dir{};
+    double norm = 0.0;
+    for (int a = 0; a < d; ++a) norm += (dir[a] = g(rng)) * dir[a];
+    norm = std::sqrt(norm);
+    for (int a = 0; a < d; ++a) p.field("position").at(i)[a] += step * dir[a] / norm;
+  }
+}
+
+}  // namespace
+
+// As refinement and coarsening change a set: particles drift, some are replaced by children of
+// smaller h near them, others by new particles, and the set is reordered. The patched list holds
+// every true pair then and after further moves, until the drift criterion rebuilds it.
+TEST(NeighbourListPatch, SplitsMergesAndMovesKeepEveryTruePair) {
+  for (int d : {2, 3}) {
+    std::mt19937_64 rng(40 + d);
+    Particles p = random_set(d, 3000, d == 2 ? 45.0 : 12.0, 0.5, 1.0, 30 + d);
+    NeighbourList list;
+    list.update(p);
+    const double half = 0.5 * list.skin_length();
+    shake(p, 0.4 * half, rng);
+    EXPECT_FALSE(list.update(p));
+    // 40 parents split into 2^d children each (h 0.85 of the parent's, offsets of h / 4), 30
+    // other particles replaced by 10 new ones anywhere.
+    std::uniform_int_distribution<std::size_t> pick(0, p.size() - 1);
+    std::uniform_real_distribution<double> u(0.0, d == 2 ? 45.0 : 12.0), uh(0.5, 0.95);
+    std::vector<char> drop(p.size(), 0);
+    std::vector<std::size_t> parents;
+    while (parents.size() < 40) {
+      const std::size_t i = pick(rng);
+      if (!drop[i]) parents.push_back(i), drop[i] = 1;
+    }
+    for (int k = 0; k < 30;) {
+      const std::size_t i = pick(rng);
+      if (!drop[i]) drop[i] = 1, ++k;
+    }
+    const int children = d == 2 ? 4 : 8;
+    const std::size_t first = p.append(parents.size() * children + 10);
+    for (std::size_t q = 0; q < parents.size(); ++q)
+      for (int c = 0; c < children; ++c) {
+        const std::size_t i = first + q * children + c;
+        const double hp = p.field("h").data[parents[q]];
+        for (int a = 0; a < d; ++a)
+          p.field("position").at(i)[a] = p.field("position").at(parents[q])[a] + ((c >> a) & 1 ? 0.25 : -0.25) * hp;
+        p.field("h").data[i] = 0.85 * hp;
+      }
+    for (std::size_t i = first + parents.size() * children; i < p.size(); ++i) {
+      for (int a = 0; a < d; ++a) p.field("position").at(i)[a] = u(rng);
+      p.field("h").data[i] = uh(rng);
+    }
+    drop.resize(p.size(), 0);
+    p.remove(drop);
+    std::vector<std::uint32_t> order(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::shuffle(order.begin(), order.end(), rng);
+    p.permute(order);
+
+    ASSERT_TRUE(list.update(p));
+    EXPECT_EQ(list.builds(), 1u) << d << "D";
+    ASSERT_EQ(list.patches(), 1u) << d << "D: not patched";
+    check_complete(list, p);
+    int kept = 0;
+    for (int step = 0; step < 8 && !list.update(p); ++step, ++kept) {
+      check_complete(list, p);
+      shake(p, 0.1 * half, rng);
+    }
+    EXPECT_GE(kept, 2) << d << "D: the patched list was rebuilt at once";
+  }
+}
+
+// The case the widened search is for: particle k drifted 0.45 of the skin away from the new
+// particle m before the patch, and comes back by 0.9 of it after (0.45 past its place at the
+// build), while m moves 0.45 of the skin towards it. Neither passes half the skin from its own
+// reference, so the list is kept; yet they close by 1.35 skins, from a distance the patch would not
+// have listed without the drift (support h + 1.225 skins).
+TEST(NeighbourListPatch, ANewPairIsListedWhenTheOtherHadAlreadyDrifted) {
+  Particles p = make_particles(2, {{0.0, 0.0, 0.0}}, {1.0});
+  // A cluster far from both (h = 1, spacing 1): the patch's conditions hold (few new particles,
+  // and their scans visit fewer particles than the list holds pairs).
+  const std::size_t filler = p.append(40);
+  for (std::size_t f = 0; f < 40; ++f) {
+    p.field("position").at(filler + f)[0] = static_cast<double>(f % 8);
+    p.field("position").at(filler + f)[1] = 10.0 + static_cast<double>(f / 8);
+    p.field("h").data[filler + f] = 1.0;
+  }
+  NeighbourList list;  // support 2, skin 0.1 of it: s = 0.2
+  list.update(p);
+  const double s = list.skin_length(), reach = 2.0 + s;
+  p.field("position").at(0)[0] = 0.45 * s;  // k drifts away from where m will be
+  EXPECT_FALSE(list.update(p));
+  const std::size_t m = p.append(1);
+  p.field("position").at(m)[0] = 0.45 * s - (reach + 0.225 * s);
+  p.field("h").data[m] = 1.0;
+  ASSERT_TRUE(list.update(p));
+  ASSERT_EQ(list.patches(), 1u);
+  p.field("position").at(0)[0] = -0.45 * s;
+  p.field("position").at(m)[0] += 0.45 * s;
+  EXPECT_FALSE(list.update(p));
+  ASSERT_LT(std::sqrt(dist2(p, 0, m)), 2.0) << "the test's own geometry: a true pair now";
+  EXPECT_TRUE(listed(list, 0, m) && listed(list, m, 0)) << "the pair closed by 1.35 skins is missing";
+  check_complete(list, p);
+}
+
+// A new particle larger than every particle before changes the skin and search radius: rebuilt.
+TEST(NeighbourListPatch, ALargerParticleRebuilds) {
+  Particles p = random_set(2, 800, 20.0, 0.5, 1.0, 51);
+  NeighbourList list;
+  list.update(p);
+  const std::size_t i = p.append(1);
+  p.field("position").at(i)[0] = 10.0;
+  p.field("h").data[i] = 1.5;
+  ASSERT_TRUE(list.update(p));
+  EXPECT_EQ(list.builds(), 2u);
+  EXPECT_EQ(list.patches(), 0u);
+  check(list, p);
 }
 
 // Stored in cell order, the particles are a permutation of themselves (every field and id moved

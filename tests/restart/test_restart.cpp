@@ -291,6 +291,38 @@ TEST(Continuation, RigidBodyContactOneThread) { expect_continuation_identical(kC
 TEST(Continuation, RigidBodyContactTwoThreads) { expect_continuation_identical(kContact, 2); }
 TEST(Continuation, SplitClampOneThread) { expect_continuation_identical(kSplitClamp, 1); }
 
+// The neighbour list patched where refinement and coarsening replaced particles (the default) and
+// rebuilt at every change give the same run bit for bit: a patch lists every pair a build does,
+// perhaps a few more beyond the support, which every sum skips, and the rows keep index order.
+void expect_patched_run_identical(int threads) {
+  Scratch dir;
+  const fs::path a = dir / "patched", b = dir / "rebuilt";
+  const std::string deck = kDecks + kAdaptive.deck, args = kOutputs + " Problem/max_steps=2400";
+  RunResult patched = adaptsph(deck, a, args, threads);
+  ASSERT_EQ(patched.status, 0) << patched.log;
+  RunResult rebuilt = adaptsph(deck, b, args + " SPH/neighbour_patch=false", threads);
+  ASSERT_EQ(rebuilt.status, 0) << rebuilt.log;
+  // The first run patched its list, the second never did.
+  const std::size_t at = patched.log.rfind("neighbour list: ");
+  ASSERT_NE(at, std::string::npos) << patched.log;
+  EXPECT_NE(patched.log.find(" patches", at), std::string::npos) << patched.log.substr(at);
+  auto line = [](const std::string& log) {
+    const std::size_t from = log.rfind("neighbour list: ");
+    return log.substr(from, log.find('\n', from) - from);
+  };
+  std::printf("[ measured ] %s (patched) against %s (rebuilt)\n", line(patched.log).c_str(), line(rebuilt.log).c_str());
+  EXPECT_EQ(rebuilt.log.find(" patches", rebuilt.log.rfind("neighbour list: ")), std::string::npos);
+  expect_same_outputs(a, b);
+  const fs::path last = checkpoint_name(2400);
+  ASSERT_TRUE(fs::exists(a / last) && fs::exists(b / last));
+  const auto diff = checkpoint_differences(a / last, b / last);
+  std::string listed;
+  for (const auto& d : diff) listed += "\n  " + d;
+  EXPECT_TRUE(diff.empty()) << "the final checkpoints differ in:" << listed;
+}
+TEST(NeighbourPatch, SameRunAsRebuildingOneThread) { expect_patched_run_identical(1); }
+TEST(NeighbourPatch, SameRunAsRebuildingTwoThreads) { expect_patched_run_identical(2); }
+
 // --- 2. What a restart may change ----------------------------------------------------------------
 
 // Stopped by max_steps at step 1234 (its last history row, written at the end, is not on the

@@ -158,6 +158,7 @@ class StepClock : public Module {
       if (scheduler_) scheduler_->report_timing(null, setup_csv_);
       first_step_ = sim.step;
       builds_first_ = sim.neighbours.builds();
+      patches_first_ = sim.neighbours.patches();
       build_seconds_first_ = build_seconds_at_forces_ = sim.neighbours.build_seconds();
       cpu_first_ = cpu_seconds();
       first_ = clock::now();
@@ -174,6 +175,7 @@ class StepClock : public Module {
     particles_ = sim.particles.size();
     neighbours_ = sim.neighbours.pair_count();
     list_builds_ = sim.neighbours.builds();
+    list_patches_ = sim.neighbours.patches();
     build_seconds_ = sim.neighbours.build_seconds();
   }
   /// Called at the density stage, after the neighbour search stage of the step.
@@ -183,6 +185,7 @@ class StepClock : public Module {
   /// The list builds of the steps: how many, their seconds, and the seconds of those done after
   /// the force evaluation (inside refinement and coarsening, which changed the particle set).
   std::uint64_t step_builds() const { return list_builds_ - builds_first_; }
+  std::uint64_t step_patches() const { return list_patches_ - patches_first_; }
   double step_build_seconds() const { return build_seconds_ - build_seconds_first_; }
   double build_seconds_after_forces() const { return build_seconds_after_forces_; }
   StepClock(const Scheduler* scheduler, fs::path setup_csv) : scheduler_(scheduler), setup_csv_(std::move(setup_csv)) {}
@@ -201,7 +204,7 @@ class StepClock : public Module {
   double particle_steps_ = 0.0;
   double snapshot_seconds_ = 0.0;  ///< the first call's CSV, outside the steps' wall time
   std::size_t particles_ = 0, neighbours_ = 0;
-  std::uint64_t list_builds_ = 0, builds_first_ = 0;
+  std::uint64_t list_builds_ = 0, builds_first_ = 0, list_patches_ = 0, patches_first_ = 0;
   double build_seconds_ = 0.0, build_seconds_first_ = 0.0, build_seconds_at_forces_ = 0.0,
          build_seconds_after_forces_ = 0.0;
 
@@ -233,6 +236,7 @@ struct RunResult {
   double neighbours = 0.0;   // candidates per particle at the end
   std::uint64_t list_builds = 0;
   std::uint64_t step_builds = 0;      // builds in the steps
+  std::uint64_t step_patches = 0;     // patches in the steps (NeighbourList::patches)
   double build_seconds = 0.0;         // their wall time
   double build_seconds_adaptivity = 0.0;  // of which after the force evaluation (refinement, coarsening)
   int dimension = 0;
@@ -294,6 +298,7 @@ RunResult run_once(const Deck& base, const Options& o, const fs::path& out_dir) 
   r.neighbours = clock.particles_ ? static_cast<double>(clock.neighbours_) / static_cast<double>(clock.particles_) : 0.0;
   r.list_builds = clock.list_builds_;
   r.step_builds = clock.step_builds();
+  r.step_patches = clock.step_patches();
   r.build_seconds = clock.step_build_seconds();
   r.build_seconds_adaptivity = clock.build_seconds_after_forces();
   auto read_csv = [](const fs::path& file) {
@@ -416,8 +421,9 @@ int bench_scene(const Options& o, const std::string& scene_name) {
   for (const auto& [label, sec] : med.module_seconds)
     if (label.rfind("refinement ", 0) == 0 || label.rfind("coarsening ", 0) == 0) adaptivity += sec;
   const double builds_step = med.build_seconds / steps, inside = med.build_seconds_adaptivity / steps;
-  std::cout << std::fixed << std::setprecision(3) << "neighbour list builds: " << med.step_builds << " in "
-            << med.steps << " steps, " << 1e3 * builds_step << " ms/step (" << std::setprecision(1)
+  std::cout << std::fixed << std::setprecision(3) << "neighbour list builds: " << med.step_builds << " and "
+            << med.step_patches << " patches in " << med.steps << " steps, " << 1e3 * builds_step << " ms/step ("
+            << std::setprecision(1)
             << 100 * builds_step / wall << " %)";
   if (adaptivity > 0.0)
     std::cout << std::setprecision(3) << ", of which " << 1e3 * inside

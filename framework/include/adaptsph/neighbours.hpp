@@ -36,6 +36,24 @@
 // listed. The list then still holds every true pair, plus some farther ones; pair loops must
 // test the distance themselves (they do anyway, W vanishes beyond the support).
 //
+// Patch (update, when the particle set changed). Where refinement or coarsening replaced a few
+// particles, the list is patched rather than rebuilt: the other particles keep their rows (in their
+// new indices, without the removed), and only the new ones (ids the last list did not have) are
+// searched for, in cells of the largest listed distance around each. A new particle m and another
+// particle k are listed when
+//     |x_m - x_k| < support * max(h_m, h_k,ref) + s + d,
+// h_k,ref the larger of k's h now and at its reference (the build or patch that listed it), d the
+// largest drift (the rebuild criterion's quantity) of the other particles since theirs. Then each
+// particle's drift since its own reference stays the rebuild criterion: for a pair of k, which had
+// drifted by up to d when m was listed, and m, a true pair before the next rebuild was closer than
+// support * max(h_m, h_k,ref) + s + d at the patch. A full build instead when the largest h changed
+// (the skin and search radius follow it), a drift is already past s / 2, more than a quarter of
+// the particles are new, the new particles' scans would visit more particles than the list holds
+// pairs (each new particle scans the largest reach: children among many other children cost more
+// than a build, whose larger particles find their smaller neighbours for them), or the ids span
+// more than 4 (n_old + n_new) (the look-up table of ids).
+// A patched list holds every pair a built one does, and perhaps a few more beyond the support.
+//
 // Errors: a non-finite position, or a non-finite or negative h, throws std::runtime_error naming
 // the particle id; settings with support <= 0 or skin < 0 throw std::invalid_argument; more than
 // 2^32 - 1 particles throw std::length_error.
@@ -64,6 +82,7 @@ class ADAPTSPH_API NeighbourList {
   struct Settings {
     double support = 2.0;  ///< kernel support in units of h
     double skin = 0.1;     ///< extra search radius, as a fraction of the largest support radius
+    bool patch = true;     ///< patch the list for a changed particle set where it can (above)
   };
 
   NeighbourList() = default;
@@ -94,8 +113,10 @@ class ADAPTSPH_API NeighbourList {
   std::size_t particle_count() const { return rows_.row.size(); }
   std::size_t pair_count() const { return pairs_; }
   std::uint64_t builds() const { return builds_; }
-  /// Wall time of all builds so far, in seconds (whoever asked for them: the neighbour search
-  /// stage, or refinement and coarsening, which change the particle set).
+  /// Patches so far (update() for a changed particle set, above); builds() does not count them.
+  std::uint64_t patches() const { return patches_; }
+  /// Wall time of all builds and patches so far, in seconds (whoever asked for them: the neighbour
+  /// search stage, or refinement and coarsening, which change the particle set).
   double build_seconds() const { return build_seconds_; }
   const Settings& settings() const { return settings_; }
   /// Bound on listed distances at the last build: support * h_max + skin_length().
@@ -106,8 +127,11 @@ class ADAPTSPH_API NeighbourList {
   double skin_length() const { return skin_length_; }
 
  private:
+  bool patch(const Particles& particles);  ///< false: a build is needed (nothing was changed)
+
   Settings settings_;
   Rows rows_;
+  std::vector<std::vector<std::uint32_t>> spare_pages_;  ///< the pages before the last patch, reused by the next
   std::size_t pairs_ = 0;
   // State at the last build, to decide when the next is due.
   std::vector<double> built_position_, built_h_;
@@ -116,7 +140,7 @@ class ADAPTSPH_API NeighbourList {
   double built_radius_ = 0.0;  ///< search radius used, support * h_max + skin
   double cell_size_ = 0.0;
   double skin_length_ = 0.0;
-  std::uint64_t builds_ = 0;
+  std::uint64_t builds_ = 0, patches_ = 0;
   double build_seconds_ = 0.0;
 };
 

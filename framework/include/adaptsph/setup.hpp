@@ -59,6 +59,7 @@ class ADAPTSPH_API Plan {
   std::vector<std::unique_ptr<Module>> framework_modules;
   const KernelModule* kernel = nullptr;  ///< the [Kernel] module, if any
   double neighbour_skin = 0.1;
+  bool neighbour_patch = true;  ///< [SPH] neighbour_patch: NeighbourList::Settings::patch
   Scheduler scheduler;
   /// The parameters of the framework's own blocks ([SPH], [Refinement], [Coarsening], materials).
   const std::deque<Params>& framework_block_params() const { return block_params_; }

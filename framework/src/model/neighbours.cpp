@@ -3,6 +3,8 @@
 #include <adaptsph/parallel.hpp>
 #include <adaptsph/simulation.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -478,7 +480,7 @@ struct Lengths {
   double skin = 0.0, radius = 0.0, cell = 0.0;
 };
 
-Lengths lengths_for(const Particles& particles, const NeighbourList::Settings& settings) {
+Lengths lengths_for(const Particles& particles, const NeighbourList::Settings& settings, bool choose_cells = true) {
   const double support = settings.support, skin = settings.skin;
   if (!(support > 0.0) || !std::isfinite(support))
     throw std::invalid_argument("neighbour search: the kernel support must be positive, not " + std::to_string(support));
@@ -508,7 +510,8 @@ Lengths lengths_for(const Particles& particles, const NeighbourList::Settings& s
   l.radius = support * h_max + l.skin;
   if (!std::isfinite(l.radius))
     throw std::runtime_error("neighbour search: the search radius overflows (h_max = " + std::to_string(h_max) + ")");
-  l.cell = n == 0 || l.radius == 0.0 ? l.radius : choose_cell_size(h.data(), n, d, support, l.skin, l.radius);
+  if (choose_cells)
+    l.cell = n == 0 || l.radius == 0.0 ? l.radius : choose_cell_size(h.data(), n, d, support, l.skin, l.radius);
   return l;
 }
 
@@ -568,7 +571,7 @@ bool NeighbourList::update(const Particles& particles) {
   const std::size_t n = particles.size();
   const int d = particles.dimension();
   if (builds_ == 0 || d != built_dimension_ || n != built_ids_.size() || particles.id != built_ids_) {
-    build(particles);
+    if (!(settings_.patch && patch(particles))) build(particles);
     return true;
   }
   const double* x = particles.field("position").data.data();
@@ -587,6 +590,265 @@ bool NeighbourList::update(const Particles& particles) {
   }
   if (!exceeded) return false;
   build(particles);
+  return true;
+}
+
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+/// The pairs (k, m) of the new particles m (NeighbourList::patch), m ascending. Every particle is binned in cells of side `cell` (at least the largest listed distance, so the
+/// 3^D cells around a new particle hold all its candidates); returns false, for a full build, when
+/// the bounding box holds too many cells for a dense grid or the scans would visit more than
+/// `budget` particles.
+template <int D>
+bool query_new(const double* x, const double* h, const double* h_ref, std::size_t n, const std::vector<std::uint32_t>& news,
+               double support, double extra, double cell, std::size_t budget,
+               std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  std::array<double, D> lo;
+  lo.fill(std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) lo[a] = std::min(lo[a], x[i * D + a]);
+  std::array<std::int64_t, 3> extent{1, 1, 1};
+  std::vector<std::int64_t> c(n * D);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) {
+      const double q = std::floor((x[i * D + a] - lo[a]) / cell);
+      c[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
+      extent[a] = std::max(extent[a], c[i * D + a] + 1);
+    }
+  double box = 1.0;
+  for (int a = 0; a < D; ++a) box *= static_cast<double>(extent[a]);
+  if (box > 2.0 * static_cast<double>(n) + 64.0) return false;
+  DenseGrid grid;
+  grid.extent = extent;
+  const auto cells = static_cast<std::size_t>(box);
+  grid.cell_start.assign(cells + 1, 0);
+  std::vector<std::size_t> linear(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t* ci = c.data() + i * D;
+    linear[i] = static_cast<std::size_t>(grid.linear(ci[0], ci[1], D == 3 ? ci[2] : 0));
+    ++grid.cell_start[linear[i] + 1];
+  }
+  for (std::size_t k = 0; k < cells; ++k) grid.cell_start[k + 1] += grid.cell_start[k];
+  std::vector<std::uint32_t> binned(n), fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) binned[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
+  // Positions and reference h in binned order, one array per axis, so that a scan reads memory in
+  // sequence and its distance tests vectorise (as the build's).
+  std::array<std::vector<double>, D> bx;
+  for (auto& axis : bx) axis.resize(n);
+  std::vector<double> bh(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const std::uint32_t k = binned[b];
+    for (int a = 0; a < D; ++a) bx[a][b] = x[std::size_t(k) * D + a];
+    bh[b] = h_ref[k];
+  }
+
+  // The particles the new ones' scans would visit: past `budget` (the last list's entries), a
+  // build is quicker (a build's scans are each a particle's own reach, and the larger particles'
+  // scans give their pairs to the smaller; here each new particle scans the largest reach).
+  std::size_t visits = 0;
+  for (const std::uint32_t m : news) {
+    const std::int64_t* cm = c.data() + std::size_t(m) * D;
+    const std::int64_t z_lo = D == 3 ? std::max<std::int64_t>(cm[D - 1] - 1, 0) : 0;
+    const std::int64_t z_hi = D == 3 ? std::min(cm[D - 1] + 1, extent[2] - 1) : 0;
+    for (std::int64_t z = z_lo; z <= z_hi; ++z)
+      for (std::int64_t y = std::max<std::int64_t>(cm[1] - 1, 0); y <= std::min(cm[1] + 1, extent[1] - 1); ++y) {
+        const Run run = grid.row(std::max<std::int64_t>(cm[0] - 1, 0), std::min(cm[0] + 1, extent[0] - 1), y, z);
+        visits += run.end - run.begin;
+      }
+  }
+  if (visits > budget) return false;
+
+  const std::int64_t count = static_cast<std::int64_t>(news.size());
+  // Per thread, in thread order: `pairs` then lists the new particles in index order (news is
+  // ascending and each thread takes a contiguous part of it).
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> per_thread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel if (count >= 256)
+  {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>& gives = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
+    // Room for about a quarter of the visits (a seventh were kept in the 3D band): growing the
+    // vector instead, through fresh memory, made the scans twice as long on this machine.
+    gives.reserve(visits / 4 / static_cast<std::size_t>(omp_get_num_threads()));
+#pragma omp for schedule(static)
+    for (std::int64_t q = 0; q < count; ++q) {
+      const std::uint32_t m = news[q];
+      const std::int64_t* cm = c.data() + std::size_t(m) * D;
+      constexpr std::uint32_t kChunk = 64;
+      double excess[kChunk], xm[D];
+      for (int a = 0; a < D; ++a) xm[a] = x[std::size_t(m) * D + a];
+      const double hm = h[m];
+      const std::int64_t z_lo = D == 3 ? std::max<std::int64_t>(cm[D - 1] - 1, 0) : 0;
+      const std::int64_t z_hi = D == 3 ? std::min(cm[D - 1] + 1, extent[2] - 1) : 0;
+      for (std::int64_t z = z_lo; z <= z_hi; ++z)
+        for (std::int64_t y = std::max<std::int64_t>(cm[1] - 1, 0); y <= std::min(cm[1] + 1, extent[1] - 1); ++y) {
+          const Run run = grid.row(std::max<std::int64_t>(cm[0] - 1, 0), std::min(cm[0] + 1, extent[0] - 1), y, z);
+          // As the build's scan: the distance tests of a chunk in a pass without a jump, then
+          // the kept ones (r^2 - reach^2 < 0).
+          for (std::uint32_t start = run.begin; start < run.end; start += kChunk) {
+            const std::uint32_t size = std::min(kChunk, run.end - start);
+            const double* __restrict px = bx[0].data() + start;
+            const double* __restrict py = bx[1].data() + start;
+            const double* __restrict pz = bx[D - 1].data() + start;
+            const double* __restrict ph = bh.data() + start;
+            for (std::uint32_t q = 0; q < size; ++q) {
+              const double dx = xm[0] - px[q], dy = xm[1] - py[q], dz = D == 3 ? xm[D - 1] - pz[q] : 0.0;
+              const double r2 = D == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
+              const double reach = support * (hm > ph[q] ? hm : ph[q]) + extra;
+              excess[q] = r2 - reach * reach;
+            }
+            for (std::uint32_t q = 0; q < size; ++q)
+              if (excess[q] < 0.0 && binned[start + q] != m) gives.emplace_back(binned[start + q], m);
+          }
+        }
+    }
+  }
+  for (const auto& gives : per_thread) pairs.insert(pairs.end(), gives.begin(), gives.end());
+  return true;
+}
+
+}  // namespace
+
+bool NeighbourList::patch(const Particles& particles) {
+  const std::size_t n = particles.size(), n_old = built_ids_.size();
+  const int d = particles.dimension();
+  if (n == 0 || n_old == 0 || built_radius_ == 0.0 || d != built_dimension_) return false;
+  const auto start = std::chrono::steady_clock::now();
+  const Lengths l = lengths_for(particles, settings_, false);
+  if (l.skin != skin_length_ || l.radius != built_radius_) return false;  // the largest h changed
+
+  // Which particle was which at the last build: a table over the range of ids.
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = std::numeric_limits<std::int64_t>::min();
+  for (const std::vector<std::int64_t>* ids : {static_cast<const std::vector<std::int64_t>*>(&built_ids_), &particles.id})
+    for (std::int64_t id : *ids) {
+      lo = std::min(lo, id);
+      hi = std::max(hi, id);
+    }
+  if (lo < 0 || static_cast<double>(hi - lo) > 4.0 * static_cast<double>(n + n_old) + 1024.0) return false;
+  std::vector<std::uint32_t> old_of(static_cast<std::size_t>(hi - lo) + 1, kNone);
+  for (std::size_t o = 0; o < n_old; ++o) old_of[static_cast<std::size_t>(built_ids_[o] - lo)] = static_cast<std::uint32_t>(o);
+  std::vector<std::uint32_t> source(n), news;       // each particle's index at the last list; the new ones
+  std::vector<std::uint32_t> target(n_old, kNone);  // each old index's particle now (kNone: removed)
+  for (std::size_t i = 0; i < n; ++i) {
+    source[i] = old_of[static_cast<std::size_t>(particles.id[i] - lo)];
+    if (source[i] == kNone)
+      news.push_back(static_cast<std::uint32_t>(i));
+    else
+      target[source[i]] = static_cast<std::uint32_t>(i);
+  }
+  old_of = {};
+  // Past a quarter of new particles a patch saves little (a bound chosen, not measured; the scans'
+  // budget in query_new is the measured guard).
+  if (news.size() > n / 4) return false;
+
+  const double* x = particles.field("position").data.data();
+  const double* h = particles.field("h").data.data();
+  const double support = settings_.support, half_skin = 0.5 * skin_length_;
+  // The drift of the others since their reference (the rebuild criterion's quantity): a full build
+  // when one is due anyway; the largest widens the new particles' search (header: Patch).
+  double drift_max = 0.0;
+  std::vector<double> h_ref(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t o = source[i];
+    if (o == kNone) {
+      h_ref[i] = h[i];
+      continue;
+    }
+    const double r2 = squared_distance(x + i * d, built_position_.data() + std::size_t(o) * d, d);
+    const double drift = std::sqrt(r2) + support * std::max(0.0, h[i] - built_h_[o]);
+    if (!(drift <= half_skin)) return false;
+    drift_max = std::max(drift_max, drift);
+    h_ref[i] = std::max(h[i], built_h_[o]);
+  }
+
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;  // (k, new particle m)
+  const double extra = skin_length_ + drift_max, cell = built_radius_ + drift_max;
+  bool binned = false;
+  with_dimension(d, [&]<int D>() { binned = query_new<D>(x, h, h_ref.data(), n, news, support, extra, cell, pairs_, found); });
+  if (!binned) return false;
+  // Two counting sorts, so that no row needs sorting: the pairs by k (each k's new particles m
+  // ascending, as found), then, walking k ascending, each new particle's k into its row.
+  std::vector<std::uint32_t> by_k_start(n + 1, 0), by_k(found.size());
+  for (const auto& [k, m] : found) ++by_k_start[k + 1];
+  for (std::size_t i = 0; i < n; ++i) by_k_start[i + 1] += by_k_start[i];
+  std::vector<std::uint32_t> new_index(n, kNone);
+  for (std::size_t q = 0; q < news.size(); ++q) new_index[news[q]] = static_cast<std::uint32_t>(q);
+  std::vector<std::uint32_t> new_start(news.size() + 1, 0), new_rows(found.size());
+  {
+    std::vector<std::uint32_t> fill(by_k_start.begin(), by_k_start.end() - 1);
+    for (const auto& [k, m] : found) {
+      by_k[fill[k]++] = m;
+      ++new_start[new_index[m] + 1];
+    }
+  }
+  found = {};
+  for (std::size_t q = 0; q < news.size(); ++q) new_start[q + 1] += new_start[q];
+  {
+    std::vector<std::uint32_t> fill(new_start.begin(), new_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::uint32_t e = by_k_start[k]; e < by_k_start[k + 1]; ++e) new_rows[fill[new_index[by_k[e]]]++] = static_cast<std::uint32_t>(k);
+  }
+
+  // Every row anew: the others' old rows in the new indices, merged with the new particles that
+  // found them; the new particles' own rows.
+  Rows next;
+  next.pages.swap(spare_pages_);
+  next.row.assign(n, {});
+  std::size_t pool_next = 0;
+  {
+    PageCursor cursor{next.pages, pool_next};
+    std::vector<std::uint32_t> mapped;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t o = source[i];
+      if (o == kNone) {
+        const std::uint32_t* rb = new_rows.data() + new_start[new_index[i]];
+        const std::uint32_t* re = new_rows.data() + new_start[new_index[i] + 1];
+        std::uint32_t* out = cursor.room(static_cast<std::size_t>(re - rb));
+        std::copy(rb, re, out);
+        next.row[i] = {cursor.page, cursor.used, static_cast<std::uint32_t>(re - rb), 0};
+        cursor.used += static_cast<std::uint32_t>(re - rb);
+        continue;
+      }
+      // Its old row in the new indices, merged with the new particles that found it.
+      const std::uint32_t* gb = by_k.data() + by_k_start[i];
+      const std::uint32_t* ge = by_k.data() + by_k_start[i + 1];
+      const Row& r = rows_.row[o];
+      const std::uint32_t* own = rows_.pages[r.page].data() + r.offset;
+      mapped.resize(r.size);
+      std::size_t kept = 0;
+      for (std::uint32_t k = 0; k < r.size; ++k) {
+        mapped[kept] = target[own[k]];
+        kept += mapped[kept] != kNone;
+      }
+      sort_row(mapped.data(), mapped.data() + kept);  // in index order already unless reordered
+      std::uint32_t* out = cursor.room(kept + static_cast<std::size_t>(ge - gb));
+      std::uint32_t* end = std::merge(mapped.data(), mapped.data() + kept, gb, ge, out);
+      next.row[i] = {cursor.page, cursor.used, static_cast<std::uint32_t>(end - out), 0};
+      cursor.used += static_cast<std::uint32_t>(end - out);
+    }
+  }
+  if (next.pages.empty()) next.pages.emplace_back();
+  std::swap(rows_, next);
+  spare_pages_.swap(next.pages);
+
+  std::size_t pairs = 0;
+  std::vector<double> position(n * d), h_built(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Row& r = rows_.row[i];
+    const std::uint32_t* row = rows_.pages[r.page].data() + r.offset;
+    r.upper = static_cast<std::uint32_t>(std::upper_bound(row, row + r.size, std::uint32_t(i)) - row);
+    pairs += r.size;
+    const std::uint32_t o = source[i];
+    const double* ref = o == kNone ? x + i * d : built_position_.data() + std::size_t(o) * d;
+    std::copy(ref, ref + d, position.data() + i * d);
+    h_built[i] = o == kNone ? h[i] : built_h_[o];
+  }
+  pairs_ = pairs;
+  built_position_ = std::move(position);
+  built_h_ = std::move(h_built);
+  built_ids_ = particles.id;
+  ++patches_;
+  build_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 

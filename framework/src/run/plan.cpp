@@ -132,6 +132,7 @@ class PlanBuilder {
     sph_ = &keep(validate(sph_block ? *sph_block : no_block, sph_schema(), ctx_, diag_));
     if (sph_block) reject_sub_blocks(*sph_block, diag_);
     plan_->neighbour_skin = sph_->has("neighbour_skin") ? sph_->real("neighbour_skin") : 0.1;
+    plan_->neighbour_patch = sph_->has("neighbour_patch") ? sph_->boolean("neighbour_patch") : true;
     if ((refinement_block_ = deck_.root.child("Refinement")))
       refinement_ = &keep(validate(*refinement_block_, refinement_schema(), ctx_, diag_));
     if ((coarsening_block_ = deck_.root.child("Coarsening")))

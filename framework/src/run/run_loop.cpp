@@ -176,7 +176,7 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
   };
   if (plan.kernel) {
     sim.set_kernel(std::make_shared<Kernel>(*plan.kernel, sim.dimension()));
-    sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin});
+    sim.neighbours = NeighbourList({plan.kernel->support(), plan.neighbour_skin, plan.neighbour_patch});
   }
 
   // A checkpoint asked for by an output (Simulation::checkpoint_request), after every output.
@@ -274,6 +274,10 @@ RunSummary run(Plan& plan, std::ostream& log, const StageObserver& observer, con
                                       std::pair{"coarsening/merges_total", "merges"}})
     if (auto it = sim.monitors.find(monitor); it != sim.monitors.end())
       log << ", " << std::llround(it->second) << ' ' << what;
+  if (sim.neighbours.builds() > 0) {
+    log << "; neighbour list: " << sim.neighbours.builds() << " builds";
+    if (sim.neighbours.patches() > 0) log << ", " << sim.neighbours.patches() << " patches";
+  }
   log << std::endl;
   return r;
 }

@@ -69,6 +69,10 @@ const Schema& sph_schema() {
         .optional("0.1")
         .at_least(0)
         .at_most(1);
+    s.boolean("neighbour_patch",
+              "where refinement or coarsening replaced a few particles, patch the neighbour list "
+              "for the new ones instead of rebuilding it (the same sums; false: always rebuild)")
+        .optional("true");
     s.integer("reorder_every",
               "store the particles in cell order (neighbours close in memory, a faster neighbour search) at the "
               "start and every this many steps; refinement and coarsening also do it whenever they change the "
