@@ -667,9 +667,9 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
 #pragma omp parallel if (count >= 256)
   {
     std::vector<std::pair<std::uint32_t, std::uint32_t>>& gives = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
-    // Room for about a quarter of the visits (a seventh were kept in the 3D band): growing the
-    // vector instead, through fresh memory, made the scans twice as long on this machine.
-    gives.reserve(visits / 4 / static_cast<std::size_t>(omp_get_num_threads()));
+    // Room for a sixth of the visits (a seventh were kept in the 3D band): growing the vector
+    // from empty, through fresh memory each time, made the scans twice as long on this machine.
+    gives.reserve(visits / 6 / static_cast<std::size_t>(omp_get_num_threads()));
 #pragma omp for schedule(static)
     for (std::int64_t q = 0; q < count; ++q) {
       const std::uint32_t m = news[q];
@@ -703,7 +703,17 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
         }
     }
   }
-  for (const auto& gives : per_thread) pairs.insert(pairs.end(), gives.begin(), gives.end());
+  if (per_thread.size() == 1) {
+    pairs = std::move(per_thread[0]);
+  } else {
+    std::size_t total = 0;
+    for (const auto& gives : per_thread) total += gives.size();
+    pairs.reserve(total);
+    for (auto& gives : per_thread) {
+      pairs.insert(pairs.end(), gives.begin(), gives.end());
+      gives = {};
+    }
+  }
   return true;
 }
 
