@@ -25,7 +25,7 @@
 // by index; rows given entries by longer scans are written anew, merged with them. So the list
 // does not depend on the number of threads (nor on c).
 //
-// Rebuild criterion (update). The list is rebuilt when
+// Rebuild criterion (update). The list is rebuilt (or patched, below) when
 //   - it was never built, or the particle set changed: a different count or different ids
 //     (append, remove, reordering), or the dimension changed; or
 //   - max_i ( |x_i - x_i,build| + support * max(0, h_i - h_i,build) ) > s / 2
@@ -37,7 +37,8 @@
 // test the distance themselves (they do anyway, W vanishes beyond the support).
 //
 // Patch (update, when the particle set changed). Where refinement or coarsening replaced a few
-// particles, the list is patched rather than rebuilt: the other particles keep their rows (in their
+// particles, or the particles were reordered, the list is patched rather than rebuilt (unless
+// Settings::patch is false): the other particles keep their rows (in their
 // new indices, without the removed), and only the new ones (ids the last list did not have) are
 // searched for, in cells of the largest listed distance around each. A new particle m and another
 // particle k are listed when
@@ -49,10 +50,10 @@
 // support * max(h_m, h_k,ref) + s + d at the patch. A full build instead when the largest h changed
 // (the skin and search radius follow it), a drift is already past s / 2, more than a quarter of
 // the particles are new, the new particles' scans would visit more particles than the list holds
-// pairs (each new particle scans the largest reach: children among many other children cost more
-// than a build, whose larger particles find their smaller neighbours for them), or the ids span
-// more than 4 (n_old + n_new) (the look-up table of ids).
-// A patched list holds every pair a built one does, and perhaps a few more beyond the support.
+// pairs (each scans the largest reach, where a build's scans are each a particle's own), the
+// ids span more than 4 (n_old + n_new) (their look-up table), or the cells around the particles
+// would be too many for a dense grid. Like a built list, a patched one holds every true pair and
+// some farther ones, which the pair loops skip: their sums are the same bit for bit.
 //
 // Errors: a non-finite position, or a non-finite or negative h, throws std::runtime_error naming
 // the particle id; settings with support <= 0 or skin < 0 throw std::invalid_argument; more than
@@ -88,7 +89,8 @@ class ADAPTSPH_API NeighbourList {
   NeighbourList() = default;
   explicit NeighbourList(Settings s) : settings_(s) {}
 
-  /// Rebuilds if needed; returns true if it rebuilt. After it, every pair (i, j), i != j, with
+  /// Rebuilds (or patches, see Patch above) if needed; returns true if the list changed. After it,
+  /// every pair (i, j), i != j, with
   /// |x_i - x_j| < support * max(h_i, h_j) is listed, in both directions (the list may hold
   /// more pairs, up to the skin).
   bool update(const Particles& particles);

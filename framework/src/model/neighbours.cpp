@@ -374,24 +374,50 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
   query<D>(grid, b, extent, *out.rows);
 }
 
+/// Integer cell coordinates of side `side` (D per particle), relative to the lowest corner, and
+/// the extent of the occupied box in cells.
 template <int D>
-void build_list(const double* x, const double* h, std::size_t n, const Reach& g, const Output& out) {
+std::vector<std::int64_t> cell_coordinates(const double* x, std::size_t n, double side, std::array<std::int64_t, 3>& extent) {
   std::array<double, D> lo;
   lo.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < D; ++a) lo[a] = std::min(lo[a], x[i * D + a]);
-  // Integer cell coordinates, relative to the lowest corner.
   std::vector<std::int64_t> cell(n * D);
   const std::int64_t ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for if (n >= kMinParallelLoop)
   for (std::int64_t i = 0; i < ni; ++i)
     for (int a = 0; a < D; ++a) {
-      double q = std::floor((x[i * D + a] - lo[a]) / g.cell);  // >= 0, possibly +inf
+      double q = std::floor((x[i * D + a] - lo[a]) / side);  // >= 0, possibly +inf
       cell[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
     }
-  std::array<std::int64_t, 3> extent{1, 1, 1};
+  extent = {1, 1, 1};
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < D; ++a) extent[a] = std::max(extent[a], cell[i * D + a] + 1);
+  return cell;
+}
+
+/// Counting sort into a dense grid of box_cells cells (stable: index order within a cell); returns
+/// the order, order[k] the k-th particle binned.
+template <int D>
+std::vector<std::uint32_t> bin_dense(const std::vector<std::int64_t>& cell, std::size_t box_cells, DenseGrid& grid) {
+  const std::size_t n = cell.size() / D;
+  grid.cell_start.assign(box_cells + 1, 0);
+  std::vector<std::size_t> linear(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t* c = cell.data() + i * D;
+    linear[i] = static_cast<std::size_t>(grid.linear(c[0], c[1], D == 3 ? c[2] : 0));
+    ++grid.cell_start[linear[i] + 1];
+  }
+  for (std::size_t c = 0; c < box_cells; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
+  std::vector<std::uint32_t> order(n), fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
+template <int D>
+void build_list(const double* x, const double* h, std::size_t n, const Reach& g, const Output& out) {
+  std::array<std::int64_t, 3> extent{1, 1, 1};
+  const std::vector<std::int64_t> cell = cell_coordinates<D>(x, n, g.cell, extent);
 
   // Cells in the bounding box, saturating at 2^64.
   const std::uint64_t umax = std::numeric_limits<std::uint64_t>::max();
@@ -402,21 +428,9 @@ void build_list(const double* x, const double* h, std::size_t n, const Reach& g,
   }
 
   if (box_cells <= 2 * static_cast<std::uint64_t>(n) + 64) {
-    // Counting sort into a dense grid (stable: index order within a cell).
     DenseGrid grid;
     grid.extent = extent;
-    grid.cell_start.assign(box_cells + 1, 0);
-    std::vector<std::size_t> linear(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::int64_t* c = cell.data() + i * D;
-      linear[i] = static_cast<std::size_t>(grid.linear(c[0], c[1], D == 3 ? c[2] : 0));
-      ++grid.cell_start[linear[i] + 1];
-    }
-    for (std::size_t c = 0; c < box_cells; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
-    std::vector<std::uint32_t> order(n), fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
-    fill = {};
-    linear = {};
+    std::vector<std::uint32_t> order = bin_dense<D>(cell, static_cast<std::size_t>(box_cells), grid);
     if (out.order) {
       *out.order = std::move(order);
       return;
@@ -605,34 +619,14 @@ template <int D>
 bool query_new(const double* x, const double* h, const double* h_ref, std::size_t n, const std::vector<std::uint32_t>& news,
                double support, double extra, double cell, std::size_t budget,
                std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
-  std::array<double, D> lo;
-  lo.fill(std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < D; ++a) lo[a] = std::min(lo[a], x[i * D + a]);
   std::array<std::int64_t, 3> extent{1, 1, 1};
-  std::vector<std::int64_t> c(n * D);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < D; ++a) {
-      const double q = std::floor((x[i * D + a] - lo[a]) / cell);
-      c[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
-      extent[a] = std::max(extent[a], c[i * D + a] + 1);
-    }
+  const std::vector<std::int64_t> c = cell_coordinates<D>(x, n, cell, extent);
   double box = 1.0;
   for (int a = 0; a < D; ++a) box *= static_cast<double>(extent[a]);
   if (box > 2.0 * static_cast<double>(n) + 64.0) return false;
   DenseGrid grid;
   grid.extent = extent;
-  const auto cells = static_cast<std::size_t>(box);
-  grid.cell_start.assign(cells + 1, 0);
-  std::vector<std::size_t> linear(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t* ci = c.data() + i * D;
-    linear[i] = static_cast<std::size_t>(grid.linear(ci[0], ci[1], D == 3 ? ci[2] : 0));
-    ++grid.cell_start[linear[i] + 1];
-  }
-  for (std::size_t k = 0; k < cells; ++k) grid.cell_start[k + 1] += grid.cell_start[k];
-  std::vector<std::uint32_t> binned(n), fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) binned[fill[linear[i]]++] = static_cast<std::uint32_t>(i);
+  const std::vector<std::uint32_t> binned = bin_dense<D>(c, static_cast<std::size_t>(box), grid);
   // Positions and reference h in binned order, one array per axis, so that a scan reads memory in
   // sequence and its distance tests vectorise (as the build's).
   std::array<std::vector<double>, D> bx;
