@@ -489,6 +489,13 @@ double choose_cell_size(const double* h, std::size_t n, int d, double support, d
 
 namespace {
 
+/// The rebuild criterion's drift of a particle since its reference (x_ref, h_ref): NaN stays NaN.
+inline double drift_since(const double* x, const double* x_ref, int d, double h, double h_ref, double support) {
+  double grow = h - h_ref;  // a shrinking h never invalidates the list
+  if (grow < 0.0) grow = 0.0;
+  return std::sqrt(squared_distance(x, x_ref, d)) + support * grow;
+}
+
 /// The lengths of a build for these particles (the header's Build paragraph), after checking them.
 struct Lengths {
   double skin = 0.0, radius = 0.0, cell = 0.0;
@@ -596,10 +603,7 @@ bool NeighbourList::update(const Particles& particles) {
   // Any particle past half the skin (or not a number: then build() reports it).
 #pragma omp parallel for if (n >= kMinParallelLoop) reduction(| : exceeded)
   for (std::int64_t i = 0; i < ni; ++i) {
-    const double r2 = squared_distance(x + i * d, built_position_.data() + i * d, d);
-    double grow = h[i] - built_h_[i];  // a shrinking h never invalidates the list; NaN stays NaN
-    if (grow < 0.0) grow = 0.0;
-    double drift = std::sqrt(r2) + support * grow;
+    const double drift = drift_since(x + i * d, built_position_.data() + i * d, d, h[i], built_h_[i], support);
     if (!(drift <= half_skin)) exceeded |= 1;
   }
   if (!exceeded) return false;
@@ -611,10 +615,10 @@ namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-/// The pairs (k, m) of the new particles m (NeighbourList::patch), m ascending. Every particle is binned in cells of side `cell` (at least the largest listed distance, so the
-/// 3^D cells around a new particle hold all its candidates); returns false, for a full build, when
-/// the bounding box holds too many cells for a dense grid or the scans would visit more than
-/// `budget` particles.
+/// The pairs (k, m) of the new particles m (NeighbourList::patch), m ascending. Every particle is
+/// binned in cells of side `cell` (at least the largest listed distance, so the 3^D cells around a
+/// new particle hold all its candidates); returns false, for a full build, when the bounding box
+/// holds too many cells for a dense grid or the scans would visit more than `budget` particles.
 template <int D>
 bool query_new(const double* x, const double* h, const double* h_ref, std::size_t n, const std::vector<std::uint32_t>& news,
                double support, double extra, double cell, std::size_t budget,
@@ -642,15 +646,13 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
   // build is quicker (a build's scans are each a particle's own reach, and the larger particles'
   // scans give their pairs to the smaller; here each new particle scans the largest reach).
   std::size_t visits = 0;
-  for (const std::uint32_t m : news) {
-    const std::int64_t* cm = c.data() + std::size_t(m) * D;
-    const std::int64_t z_lo = D == 3 ? std::max<std::int64_t>(cm[D - 1] - 1, 0) : 0;
-    const std::int64_t z_hi = D == 3 ? std::min(cm[D - 1] + 1, extent[2] - 1) : 0;
-    for (std::int64_t z = z_lo; z <= z_hi; ++z)
-      for (std::int64_t y = std::max<std::int64_t>(cm[1] - 1, 0); y <= std::min(cm[1] + 1, extent[1] - 1); ++y) {
-        const Run run = grid.row(std::max<std::int64_t>(cm[0] - 1, 0), std::min(cm[0] + 1, extent[0] - 1), y, z);
-        visits += run.end - run.begin;
-      }
+  {
+    Stencil<D> stencil;
+    for (const std::uint32_t m : news) {
+      const std::int64_t* cm = c.data() + std::size_t(m) * D;
+      if (!stencil.holds(cm, 1)) stencil.compute(grid, cm, 1, extent);
+      for (const Run run : stencil.runs) visits += run.end - run.begin;
+    }
   }
   if (visits > budget) return false;
 
@@ -660,6 +662,7 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> per_thread(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel if (count >= 256)
   {
+    Stencil<D> stencil;
     std::vector<std::pair<std::uint32_t, std::uint32_t>>& gives = per_thread[static_cast<std::size_t>(omp_get_thread_num())];
     // Room for a sixth of the visits (a seventh were kept in the 3D band): growing the vector
     // from empty, through fresh memory each time, made the scans twice as long on this machine.
@@ -672,28 +675,24 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
       double excess[kChunk], xm[D];
       for (int a = 0; a < D; ++a) xm[a] = x[std::size_t(m) * D + a];
       const double hm = h[m];
-      const std::int64_t z_lo = D == 3 ? std::max<std::int64_t>(cm[D - 1] - 1, 0) : 0;
-      const std::int64_t z_hi = D == 3 ? std::min(cm[D - 1] + 1, extent[2] - 1) : 0;
-      for (std::int64_t z = z_lo; z <= z_hi; ++z)
-        for (std::int64_t y = std::max<std::int64_t>(cm[1] - 1, 0); y <= std::min(cm[1] + 1, extent[1] - 1); ++y) {
-          const Run run = grid.row(std::max<std::int64_t>(cm[0] - 1, 0), std::min(cm[0] + 1, extent[0] - 1), y, z);
-          // As the build's scan: the distance tests of a chunk in a pass without a jump, then
-          // the kept ones (r^2 - reach^2 < 0).
-          for (std::uint32_t start = run.begin; start < run.end; start += kChunk) {
-            const std::uint32_t size = std::min(kChunk, run.end - start);
-            const double* __restrict px = bx[0].data() + start;
-            const double* __restrict py = bx[1].data() + start;
-            const double* __restrict pz = bx[D - 1].data() + start;
-            const double* __restrict ph = bh.data() + start;
-            for (std::uint32_t q = 0; q < size; ++q) {
-              const double dx = xm[0] - px[q], dy = xm[1] - py[q], dz = D == 3 ? xm[D - 1] - pz[q] : 0.0;
-              const double r2 = D == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
-              const double reach = support * (hm > ph[q] ? hm : ph[q]) + extra;
-              excess[q] = r2 - reach * reach;
-            }
-            for (std::uint32_t q = 0; q < size; ++q)
-              if (excess[q] < 0.0 && binned[start + q] != m) gives.emplace_back(binned[start + q], m);
+      if (!stencil.holds(cm, 1)) stencil.compute(grid, cm, 1, extent);
+      for (const Run run : stencil.runs)
+        // As the build's scan: the distance tests of a chunk in a pass without a jump, then the
+        // kept ones (r^2 - reach^2 < 0).
+        for (std::uint32_t start = run.begin; start < run.end; start += kChunk) {
+          const std::uint32_t size = std::min(kChunk, run.end - start);
+          const double* __restrict px = bx[0].data() + start;
+          const double* __restrict py = bx[1].data() + start;
+          const double* __restrict pz = bx[D - 1].data() + start;
+          const double* __restrict ph = bh.data() + start;
+          for (std::uint32_t q = 0; q < size; ++q) {
+            const double dx = xm[0] - px[q], dy = xm[1] - py[q], dz = D == 3 ? xm[D - 1] - pz[q] : 0.0;
+            const double r2 = D == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
+            const double reach = support * (hm > ph[q] ? hm : ph[q]) + extra;
+            excess[q] = r2 - reach * reach;
           }
+          for (std::uint32_t q = 0; q < size; ++q)
+            if (excess[q] < 0.0 && binned[start + q] != m) gives.emplace_back(binned[start + q], m);
         }
     }
   }
@@ -758,8 +757,7 @@ bool NeighbourList::patch(const Particles& particles) {
       h_ref[i] = h[i];
       continue;
     }
-    const double r2 = squared_distance(x + i * d, built_position_.data() + std::size_t(o) * d, d);
-    const double drift = std::sqrt(r2) + support * std::max(0.0, h[i] - built_h_[o]);
+    const double drift = drift_since(x + i * d, built_position_.data() + std::size_t(o) * d, d, h[i], built_h_[o], support);
     if (!(drift <= half_skin)) return false;
     drift_max = std::max(drift_max, drift);
     h_ref[i] = std::max(h[i], built_h_[o]);
