@@ -538,6 +538,14 @@ TEST(NeighbourListUpdate, RebuildsAfterAppendOrRemove) {
   // The first build, then patches: the appended particles have h = 0, below the largest.
   EXPECT_EQ(list.builds(), 1u);
   EXPECT_EQ(list.patches(), 3u);
+  // The same particles reordered, none new: a build (a patch would sort every row anew).
+  std::vector<std::uint32_t> reversed(p.size());
+  for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = static_cast<std::uint32_t>(reversed.size() - 1 - k);
+  p.permute(reversed);
+  EXPECT_TRUE(list.update(p));
+  check(list, p);
+  EXPECT_EQ(list.builds(), 2u);
+  EXPECT_EQ(list.patches(), 3u);
   NeighbourList built({2.0, 0.1, false});
   built.update(p);
   p.append(1);

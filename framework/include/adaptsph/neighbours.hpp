@@ -37,7 +37,7 @@
 // test the distance themselves (they do anyway, W vanishes beyond the support).
 //
 // Patch (update, when the particle set changed). Where refinement or coarsening replaced a few
-// particles, or the particles were reordered, the list is patched rather than rebuilt (unless
+// particles (and the particles were reordered after it, or not), the list is patched rather than rebuilt (unless
 // Settings::patch is false): the other particles keep their rows (in their
 // new indices, without the removed), and only the new ones (ids the last list did not have) are
 // searched for, in cells of the largest listed distance around each. A new particle m and another
@@ -49,7 +49,8 @@
 // drifted by up to d when m was listed, and m, a true pair before the next rebuild was closer than
 // support * max(h_m, h_k,ref) + s + d at the patch. A full build instead when the largest h changed
 // (the skin and search radius follow it), a drift is already past s / 2, more than a quarter of
-// the particles are new, the new particles' scans would visit more particles than the list holds
+// the particles are new, none is new but the others were reordered (every row would be sorted
+// anew), the new particles' scans would visit more particles than the list holds
 // pairs (each scans the largest reach, where a build's scans are each a particle's own), the
 // ids span more than 4 (n_old + n_new) (their look-up table), or the cells around the particles
 // would be too many for a dense grid. Like a built list, a patched one holds every true pair and

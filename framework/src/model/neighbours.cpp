@@ -740,6 +740,10 @@ bool NeighbourList::patch(const Particles& particles) {
       target[source[i]] = static_cast<std::uint32_t>(i);
   }
   old_of = {};
+  // A reordering with no new particle would map every row and sort it anew: a build costs less
+  // (the 3D benchmark scene's reordering at its start: 37 against 85 ms) and does not hold two
+  // lists at once (10^6 particles: 973 against 1257 MiB at the peak).
+  if (news.empty() && !std::is_sorted(source.begin(), source.end())) return false;
   // Past a quarter of new particles a patch saves little (a bound chosen, not measured; the scans'
   // budget in query_new is the measured guard).
   if (news.size() > n / 4) return false;
@@ -765,9 +769,11 @@ bool NeighbourList::patch(const Particles& particles) {
 
   std::vector<std::pair<std::uint32_t, std::uint32_t>> found;  // (k, new particle m)
   const double extra = skin_length_ + drift_max, cell = built_radius_ + drift_max;
-  bool binned = false;
-  with_dimension(d, [&]<int D>() { binned = query_new<D>(x, h, h_ref.data(), n, news, support, extra, cell, pairs_, found); });
-  if (!binned) return false;
+  if (!news.empty()) {
+    bool binned = false;
+    with_dimension(d, [&]<int D>() { binned = query_new<D>(x, h, h_ref.data(), n, news, support, extra, cell, pairs_, found); });
+    if (!binned) return false;
+  }
   // Two counting sorts, so that no row needs sorting: the pairs by k (each k's new particles m
   // ascending, as found), then, walking k ascending, each new particle's k into its row.
   std::vector<std::uint32_t> by_k_start(n + 1, 0), by_k(found.size());
