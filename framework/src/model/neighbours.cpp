@@ -19,11 +19,14 @@ namespace adaptsph {
 
 namespace {
 
-/// Cell coordinates are clamped here (2^62), so that |x - x_min| / cell of any size, even infinite,
+/// A cell coordinate (4 bytes: the cells are a build's largest temporary arrays but the list).
+using CellIndex = std::int32_t;
+
+/// Cell coordinates are clamped here (2^30), so that |x - x_min| / cell of any size, even infinite,
 /// converts safely. Clamping is monotone and shrinks differences, so two particles whose cell
 /// coordinates differ by at most k per axis still do after it: it can only merge far cells, which
 /// adds candidates that the distance test then rejects.
-constexpr std::int64_t kMaxCell = std::int64_t(1) << 62;
+constexpr CellIndex kMaxCell = CellIndex(1) << 30;
 
 /// Entries per page of candidates (1 MiB); a row longer than that gets a page of its own size.
 constexpr std::size_t kNeighbourPage = std::size_t(1) << 18;
@@ -35,7 +38,8 @@ struct Binned {
   std::vector<std::uint32_t> index;  ///< original index of the k-th particle
   std::array<std::vector<double>, D> position;  ///< one array per axis (vectorises the distance tests)
   std::vector<double> reach2;        ///< (support * h + skin)^2: a pair is listed if closer than the larger
-  std::vector<std::int64_t> cell;    ///< D cell coordinates per particle, each in [0, extent)
+  const CellIndex* cell = nullptr;   ///< D cell coordinates per particle (by original index), each in [0, extent)
+  const CellIndex* cell_of(std::uint32_t k) const { return cell + std::size_t(index[k]) * D; }
   std::vector<std::int32_t> range;   ///< Reach::range of each particle
 };
 
@@ -93,7 +97,7 @@ struct Stencil {
   std::vector<Run> runs;
 
   template <class Grid>
-  void compute(const Grid& grid, const std::int64_t* c, std::int64_t k, const std::array<std::int64_t, 3>& extent) {
+  void compute(const Grid& grid, const CellIndex* c, std::int64_t k, const std::array<std::int64_t, 3>& extent) {
     for (int a = 0; a < D; ++a) cell[a] = c[a];
     range = k;
     runs.clear();
@@ -107,7 +111,7 @@ struct Stencil {
         if (r.begin < r.end) runs.push_back(r);
       }
   }
-  bool holds(const std::int64_t* c, std::int64_t k) const {
+  bool holds(const CellIndex* c, std::int64_t k) const {
     if (range != k) return false;
     for (int a = 0; a < D; ++a)
       if (cell[a] != c[a]) return false;
@@ -143,7 +147,7 @@ inline bool close(const Binned<D>& b, std::uint32_t k, std::uint32_t m) {
 template <int D>
 inline bool within(const Binned<D>& b, std::uint32_t k, std::uint32_t m, std::int64_t range) {
   for (int a = 0; a < D; ++a) {
-    std::int64_t d = b.cell[k * D + a] - b.cell[m * D + a];
+    std::int64_t d = std::int64_t(b.cell_of(k)[a]) - b.cell_of(m)[a];
     if (d > range || d < -range) return false;
   }
   return true;
@@ -274,7 +278,8 @@ void query(const Grid& grid, const Binned<D>& b, const std::array<std::int64_t, 
     for (std::int64_t k = 0; k < ni; ++k) {
       const auto kk = static_cast<std::uint32_t>(k);
       const std::int64_t range = b.range[k];
-      if (!stencil.holds(b.cell.data() + k * D, range)) stencil.compute(grid, b.cell.data() + k * D, range, extent);
+      const CellIndex* ck = b.cell_of(kk);
+      if (!stencil.holds(ck, range)) stencil.compute(grid, ck, range, extent);
       std::size_t population = 0;
       for (const Run run : stencil.runs) population += run.end - run.begin;
       std::uint32_t* begin = cursor.room(population);
@@ -314,20 +319,19 @@ std::string describe(std::int64_t id) { return "particle id " + std::to_string(i
 /// Copies the particles in cell order given the permutation `order`.
 template <int D>
 void gather(Binned<D>& b, const std::vector<std::uint32_t>& order, const double* x, const double* h,
-            const std::vector<std::int64_t>& cell, const Reach& g) {
+            const std::vector<CellIndex>& cell, const Reach& g) {
   const std::size_t n = order.size();
   b.index = order;
   for (auto& axis : b.position) axis.resize(n);
   b.reach2.resize(n);
   b.range.resize(n);
-  b.cell.resize(n * D);
+  b.cell = cell.data();
   const std::int64_t ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for if (n >= kMinParallelLoop)
   for (std::int64_t k = 0; k < ni; ++k) {
     std::size_t i = order[k];
     for (int a = 0; a < D; ++a) {
       b.position[a][k] = x[i * D + a];
-      b.cell[k * D + a] = cell[i * D + a];
     }
     const double reach = g.support * h[i] + g.skin;
     b.reach2[k] = reach * reach;
@@ -342,14 +346,14 @@ struct Output {
 };
 
 template <int D, class Key>
-void build_sparse(const Key& key, const double* x, const double* h, const std::vector<std::int64_t>& cell,
+void build_sparse(const Key& key, const double* x, const double* h, const std::vector<CellIndex>& cell,
                   const std::array<std::int64_t, 3>& extent, const Reach& g, const Output& out) {
   const std::size_t n = cell.size() / D;
   std::vector<std::pair<typename Key::type, std::uint32_t>> sorted(n);
   const std::int64_t ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for if (n >= kMinParallelLoop)
   for (std::int64_t i = 0; i < ni; ++i) {
-    const std::int64_t* c = cell.data() + i * D;
+    const CellIndex* c = cell.data() + i * D;
     sorted[i] = {key(c[0], c[1], D == 3 ? c[2] : 0), static_cast<std::uint32_t>(i)};
   }
   std::sort(sorted.begin(), sorted.end());  // by cell, then index: deterministic
@@ -377,34 +381,34 @@ void build_sparse(const Key& key, const double* x, const double* h, const std::v
 /// Integer cell coordinates of side `side` (D per particle), relative to the lowest corner, and
 /// the extent of the occupied box in cells.
 template <int D>
-std::vector<std::int64_t> cell_coordinates(const double* x, std::size_t n, double side, std::array<std::int64_t, 3>& extent) {
+std::vector<CellIndex> cell_coordinates(const double* x, std::size_t n, double side, std::array<std::int64_t, 3>& extent) {
   std::array<double, D> lo;
   lo.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i)
     for (int a = 0; a < D; ++a) lo[a] = std::min(lo[a], x[i * D + a]);
-  std::vector<std::int64_t> cell(n * D);
+  std::vector<CellIndex> cell(n * D);
   const std::int64_t ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for if (n >= kMinParallelLoop)
   for (std::int64_t i = 0; i < ni; ++i)
     for (int a = 0; a < D; ++a) {
       double q = std::floor((x[i * D + a] - lo[a]) / side);  // >= 0, possibly +inf
-      cell[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<std::int64_t>(q) : kMaxCell;
+      cell[i * D + a] = q < static_cast<double>(kMaxCell) ? static_cast<CellIndex>(q) : kMaxCell;
     }
   extent = {1, 1, 1};
   for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < D; ++a) extent[a] = std::max(extent[a], cell[i * D + a] + 1);
+    for (int a = 0; a < D; ++a) extent[a] = std::max<std::int64_t>(extent[a], std::int64_t(cell[i * D + a]) + 1);
   return cell;
 }
 
 /// Counting sort into a dense grid of box_cells cells (stable: index order within a cell); returns
 /// the order, order[k] the k-th particle binned.
 template <int D>
-std::vector<std::uint32_t> bin_dense(const std::vector<std::int64_t>& cell, std::size_t box_cells, DenseGrid& grid) {
+std::vector<std::uint32_t> bin_dense(const std::vector<CellIndex>& cell, std::size_t box_cells, DenseGrid& grid) {
   const std::size_t n = cell.size() / D;
   grid.cell_start.assign(box_cells + 1, 0);
   std::vector<std::size_t> linear(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t* c = cell.data() + i * D;
+    const CellIndex* c = cell.data() + i * D;
     linear[i] = static_cast<std::size_t>(grid.linear(c[0], c[1], D == 3 ? c[2] : 0));
     ++grid.cell_start[linear[i] + 1];
   }
@@ -417,7 +421,7 @@ std::vector<std::uint32_t> bin_dense(const std::vector<std::int64_t>& cell, std:
 template <int D>
 void build_list(const double* x, const double* h, std::size_t n, const Reach& g, const Output& out) {
   std::array<std::int64_t, 3> extent{1, 1, 1};
-  const std::vector<std::int64_t> cell = cell_coordinates<D>(x, n, g.cell, extent);
+  const std::vector<CellIndex> cell = cell_coordinates<D>(x, n, g.cell, extent);
 
   // Cells in the bounding box, saturating at 2^64.
   const std::uint64_t umax = std::numeric_limits<std::uint64_t>::max();
@@ -624,7 +628,7 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
                double support, double extra, double cell, std::size_t budget,
                std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
   std::array<std::int64_t, 3> extent{1, 1, 1};
-  const std::vector<std::int64_t> c = cell_coordinates<D>(x, n, cell, extent);
+  const std::vector<CellIndex> c = cell_coordinates<D>(x, n, cell, extent);
   double box = 1.0;
   for (int a = 0; a < D; ++a) box *= static_cast<double>(extent[a]);
   if (box > 2.0 * static_cast<double>(n) + 64.0) return false;
@@ -649,7 +653,7 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
   {
     Stencil<D> stencil;
     for (const std::uint32_t m : news) {
-      const std::int64_t* cm = c.data() + std::size_t(m) * D;
+      const CellIndex* cm = c.data() + std::size_t(m) * D;
       if (!stencil.holds(cm, 1)) stencil.compute(grid, cm, 1, extent);
       for (const Run run : stencil.runs) visits += run.end - run.begin;
     }
@@ -670,7 +674,7 @@ bool query_new(const double* x, const double* h, const double* h_ref, std::size_
 #pragma omp for schedule(static)
     for (std::int64_t q = 0; q < count; ++q) {
       const std::uint32_t m = news[q];
-      const std::int64_t* cm = c.data() + std::size_t(m) * D;
+      const CellIndex* cm = c.data() + std::size_t(m) * D;
       constexpr std::uint32_t kChunk = 64;
       double excess[kChunk], xm[D];
       for (int a = 0; a < D; ++a) xm[a] = x[std::size_t(m) * D + a];
