@@ -2,6 +2,7 @@
 #include <adaptsph/parallel.hpp>
 
 #include <atomic>
+#include <algorithm>
 #include <stdexcept>
 
 namespace adaptsph {
@@ -113,21 +114,47 @@ void Particles::reserve(std::size_t n) {
   for (auto& [name, f] : fields_) f.data.reserve(n * f.components);
 }
 
+namespace {
+constexpr std::size_t kComponentsAtOnce = 3;  // a vector field's
+}  // namespace
+
 void Particles::permute(const std::vector<std::uint32_t>& order) {
   if (order.size() != size()) throw std::logic_error("Particles::permute: one index per particle is needed");
   touch();
-  auto apply = [&](auto& v, std::size_t width) {
-    auto copy = v;
-    const std::int64_t n = static_cast<std::int64_t>(order.size());
+  // Each array through a copy of at most three components at a time: a copy of a whole tensor field
+  // (72 bytes per particle in 3D) was a reordering's memory peak. (In place, cycle by cycle, made
+  // the 2D adaptive band's refinement and coarsening 1.8 times as long: each step of a cycle
+  // waits for the load of the last.)
+  const std::int64_t n = static_cast<std::int64_t>(order.size());
+  std::vector<double> doubles;
+  std::vector<std::int64_t> integers;
+  doubles.reserve(order.size() * kComponentsAtOnce);  // one allocation for all fields
+  integers.reserve(order.size());
+  auto gather = [&]<std::size_t kCount>(auto& v, std::size_t width, std::size_t first, auto& part) {
+    part.resize(order.size() * kCount);
 #pragma omp parallel for if (order.size() >= kMinParallelLoop)
     for (std::int64_t k = 0; k < n; ++k)
-      for (std::size_t c = 0; c < width; ++c) v[k * width + c] = copy[order[k] * width + c];
+      for (std::size_t c = 0; c < kCount; ++c) part[k * kCount + c] = v[k * width + first + c];
+#pragma omp parallel for if (order.size() >= kMinParallelLoop)
+    for (std::int64_t k = 0; k < n; ++k)
+      for (std::size_t c = 0; c < kCount; ++c) v[k * width + first + c] = part[order[k] * kCount + c];
   };
-  apply(id, 1);
-  apply(origin, 1);
-  apply(level, 1);
-  apply(group, 1);
-  for (auto& [name, f] : fields_) apply(f.data, static_cast<std::size_t>(f.components));
+  auto apply = [&](auto& v, std::size_t width, auto& part) {
+    for (std::size_t first = 0; first < width; first += kComponentsAtOnce) {
+      const std::size_t count = std::min(kComponentsAtOnce, width - first);
+      if (count == 1)
+        gather.template operator()<1>(v, width, first, part);
+      else if (count == 2)
+        gather.template operator()<2>(v, width, first, part);
+      else
+        gather.template operator()<3>(v, width, first, part);
+    }
+  };
+  apply(id, 1, integers);
+  apply(origin, 1, integers);
+  apply(level, 1, integers);
+  apply(group, 1, integers);
+  for (auto& [name, f] : fields_) apply(f.data, static_cast<std::size_t>(f.components), doubles);
 }
 
 void Particles::remove(const std::vector<char>& flags) {
