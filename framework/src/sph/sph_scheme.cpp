@@ -110,7 +110,13 @@ class NeighbourSearch : public Module {
   }
   void run(Stage, Simulation& sim) override {
     // On the step number alone (step 0 is the start): a restarted run reorders where the original did.
-    if (reorder_every_ > 0 && sim.step % reorder_every_ == 0) store_in_cell_order(sim.particles, sim.neighbours);
+    // Once per step number: the start's forces and the first step's both run at step 0, and a
+    // second reordering there, after the first drift, rebuilt the whole list at the start whenever a
+    // particle of the lattice had crossed a cell boundary (the 10^6-particle 3D scene).
+    if (reorder_every_ > 0 && sim.step % reorder_every_ == 0 && sim.step != reordered_at_) {
+      store_in_cell_order(sim.particles, sim.neighbours);
+      reordered_at_ = sim.step;
+    }
     sim.neighbours.update(sim.particles);
     if (!checked_) check_counts(sim, x_.in(sim.particles), h_.in(sim.particles));
     checked_ = true;
@@ -143,6 +149,7 @@ class NeighbourSearch : public Module {
   }
   long long reorder_every_;
   bool checked_ = false;
+  long long reordered_at_ = -1;  // the step number of the last reordering
   FieldReader<Vector> x_;
   FieldReader<Scalar> h_;
 };
