@@ -134,7 +134,6 @@ class ADAPTSPH_API NeighbourList {
 
   Settings settings_;
   Rows rows_;
-  std::vector<std::vector<std::uint32_t>> spare_pages_;  ///< the pages before the last patch, reused by the next
   std::size_t pairs_ = 0;
   // State at the last build, to decide when the next is due.
   std::vector<double> built_position_, built_h_;

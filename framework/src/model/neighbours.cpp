@@ -802,10 +802,17 @@ bool NeighbourList::patch(const Particles& particles) {
   }
 
   // Every row anew: the others' old rows in the new indices, merged with the new particles that
-  // found them; the new particles' own rows.
+  // found them; the new particles' own rows. An old page is written on again as soon as every row
+  // in it has been read: the others keep their order, so the old pages empty about as fast as the
+  // new rows fill pages, and a patch holds little more than one list.
   Rows next;
-  next.pages.swap(spare_pages_);
   next.row.assign(n, {});
+  std::vector<std::uint32_t> unread(rows_.pages.size(), 0);  // per old page, the rows still to read
+  for (std::size_t o = 0; o < n_old; ++o)
+    if (target[o] != kNone) ++unread[rows_.row[o].page];
+  auto release = [&](std::uint32_t page) { next.pages.push_back(std::move(rows_.pages[page])); };
+  for (std::uint32_t page = 0; page < unread.size(); ++page)
+    if (unread[page] == 0) release(page);
   std::size_t pool_next = 0;
   {
     PageCursor cursor{next.pages, pool_next};
@@ -832,6 +839,7 @@ bool NeighbourList::patch(const Particles& particles) {
         mapped[kept] = target[own[k]];
         kept += mapped[kept] != kNone;
       }
+      if (--unread[r.page] == 0) release(r.page);
       sort_row(mapped.data(), mapped.data() + kept);  // in index order already unless reordered
       std::uint32_t* out = cursor.room(kept + static_cast<std::size_t>(ge - gb));
       std::uint32_t* end = std::merge(mapped.data(), mapped.data() + kept, gb, ge, out);
@@ -841,7 +849,6 @@ bool NeighbourList::patch(const Particles& particles) {
   }
   if (next.pages.empty()) next.pages.emplace_back();
   std::swap(rows_, next);
-  spare_pages_.swap(next.pages);
 
   std::size_t pairs = 0;
   std::vector<double> position(n * d), h_built(n);
