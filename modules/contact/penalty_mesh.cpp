@@ -28,6 +28,9 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace adaptsph::contact {
 namespace {
@@ -81,8 +84,36 @@ class PenaltyMesh : public Module {
     publish(sim, 0, R_, 1.0, 0.0);
   }
 
-  void save_state(StateWriter& w, const Simulation&) const override { w.write("dissipated_energy", dissipated_); }
-  void restore_state(const StateReader& r, Simulation&) override { dissipated_ = r.real("dissipated_energy"); }
+  // The energy dissipated, and for each particle deep behind a body's surface the depth at which
+  // it first got there (the "going through" stop judges how much deeper it has gone since).
+  void save_state(StateWriter& w, const Simulation&) const override {
+    w.write("dissipated_energy", dissipated_);
+    std::vector<std::int64_t> particle, body;
+    std::vector<double> depth;
+    for (const auto& [key, entered] : deep_) {
+      particle.push_back(key.first);
+      body.push_back(static_cast<std::int64_t>(key.second));
+      depth.push_back(entered);
+    }
+    w.write("deep_particle_ids", std::span<const std::int64_t>(particle));
+    w.write("deep_bodies", std::span<const std::int64_t>(body));
+    w.write("deep_entry_depths", std::span<const double>(depth));
+  }
+  void restore_state(const StateReader& r, Simulation&) override {
+    dissipated_ = r.real("dissipated_energy");
+    deep_.clear();
+    if (!r.has("deep_particle_ids")) return;  // a checkpoint written before the depths were kept
+    const std::vector<std::int64_t> particle = r.integers("deep_particle_ids"), body = r.integers("deep_bodies");
+    const std::vector<double> depth = r.reals("deep_entry_depths");
+    if (body.size() != particle.size() || depth.size() != particle.size())
+      throw RunError("[" + block_ + "] the checkpoint's deep_particle_ids, deep_bodies and deep_entry_depths differ in length");
+    for (std::size_t k = 0; k < particle.size(); ++k) {
+      if (body[k] < 0 || static_cast<std::size_t>(body[k]) >= body_names_.size())
+        throw RunError("[" + block_ + "] the checkpoint names body " + std::to_string(body[k]) + " of " +
+                       std::to_string(body_names_.size()));
+      deep_[{particle[k], static_cast<std::size_t>(body[k])}] = depth[k];
+    }
+  }
 
   void run(Stage, Simulation& sim) override {
     if (meshes_.empty()) resolve(sim);

@@ -325,6 +325,37 @@ TEST(NeighbourPatch, SameRunAsRebuildingTwoThreads) { expect_patched_run_identic
 
 // --- 2. What a restart may change ----------------------------------------------------------------
 
+// A contact remembers how deep a particle was when it first went past half the range behind the
+// surface, and stops the run when it goes a tenth of the range deeper: a restart from any step
+// before the stop stops at the same step, naming the same particle at the same depth. (Without
+// that memory in the checkpoint, a restart judges the depth from its own first step and stops
+// later.)
+TEST(Continuation, GoingThroughAWallStopsAtTheSameStepAfterARestart) {
+  Scratch dir;
+  const std::string deck = kDecks + "extremes/rod-impact.deck";
+  const std::string args =
+      "v=1000m/s psi_scale=0.01 Outputs/ck/type=hdf5_checkpoint Outputs/ck/wall_interval=0 Outputs/ck/every=1 "
+      "Outputs/ck/keep=1000";
+  const RunResult whole = adaptsph(deck, dir / "whole", args);
+  ASSERT_EQ(whole.status, 2) << whole.log;
+  const std::regex stopped(R"(\[Contact/wall\] step ([0-9]+): particle id [0-9]+ is going through [^\n]*)");
+  std::smatch stop;
+  ASSERT_TRUE(std::regex_search(whole.log, stop, stopped)) << whole.log;
+  const long long last = std::stoll(stop[1].str());
+  ASSERT_GE(last, 4) << whole.log;
+  // Newest first (a restart from step c writes the checkpoints from c on again), from the state
+  // before the failing step, which the run wrote as a checkpoint of that step: the particles were
+  // first seen deep in the step before it.
+  for (long long c = last; c >= 1; --c) {
+    const fs::path from = dir / "whole" / checkpoint_name(c);
+    ASSERT_TRUE(fs::exists(from)) << from;
+    const RunResult rest = adaptsph(deck, dir / "whole", args + " --restart " + shell_quote(from.string()));
+    EXPECT_EQ(rest.status, 2) << "from step " << c << ":\n" << rest.log;
+    EXPECT_NE(rest.log.find(stop[0].str()), std::string::npos) << "from step " << c << ", expected\n  " << stop[0].str()
+                                                               << "\n" << rest.log;
+  }
+}
+
 // Stopped by max_steps at step 1234 (its last history row, written at the end, is not on the
 // every-10 schedule), restarted to a later end time with a picture output added: the history goes
 // on from the checkpoint, every 10th step once, the end's extra row gone, the rows before kept as
