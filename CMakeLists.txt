@@ -15,6 +15,10 @@ set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 option(ADAPTSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAPTSPH_BUILD_FUZZER "Build the libFuzzer deck-parser target (needs clang++)" ON)
+# For the processor that builds it (-march=native: AVX2 or AVX-512, fused multiply-adds where it
+# has them): the 3D benchmark scene 1.17 times as fast, 2D 1.08 (README, benchmarks). OFF for a
+# binary to be run on other x86-64 machines. Results differ from an OFF build in the last bits.
+option(ADAPTSPH_NATIVE "Compile for this machine's processor (-march=native)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,6 +32,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra)
+if(ADAPTSPH_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ADAPTSPH_HAS_MARCH_NATIVE)
+  if(ADAPTSPH_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  else()
+    message(STATUS "ADAPTSPH_NATIVE: the compiler does not take -march=native; building for its default target")
+  endif()
+endif()
 # GCC 12 reports -Wrestrict for plain std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)

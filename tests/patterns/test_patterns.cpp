@@ -276,7 +276,10 @@ TEST(MassFractions, SumToOneSymmetricAndBetterThanEqual) {
         const double e_opt = density_disturbance(*k, p.dimension, o, alpha, l);
         const double e_equal = density_disturbance(*k, p.dimension, o, alpha, equal);
         EXPECT_GE(e_opt, 0.0);
-        EXPECT_LE(e_opt, e_equal * (1.0 + 1e-12));
+        // Where the symmetry makes the equal split optimal the two agree to the round-off of the
+        // disturbance's sums: 1.3e-12 relative with fused multiply-adds (cubic spline, cubical 2D),
+        // above the 1e-12 first allowed; an optimiser that does worse misses by far more.
+        EXPECT_LE(e_opt, e_equal * (1.0 + 1e-10)) << "relative excess " << (e_opt / e_equal - 1.0);
         // Any other admissible lambda (sum 1) must not do better: perturb along sum-zero directions.
         for (std::size_t i = 0; i + 1 < l.size(); ++i) {
           auto moved = l;
