@@ -19,7 +19,7 @@ namespace adaptsph {
 
 namespace {
 
-/// A cell coordinate (4 bytes: the cells are a build's largest temporary arrays but the list).
+/// A cell coordinate: 4 bytes, since D of them per particle are among a build's largest temporary arrays.
 using CellIndex = std::int32_t;
 
 /// Cell coordinates are clamped here (2^30), so that |x - x_min| / cell of any size, even infinite,
