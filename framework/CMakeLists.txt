@@ -95,9 +95,9 @@ install(TARGETS framework EXPORT AdaptSPHTargets
 install(DIRECTORY include/adaptsph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The list build's scans (neighbours.cpp) are faster in 128-bit vectors than in AVX's 256-bit
-# ones on a native build: bench_neighbours BM_BuildCellOrder, AVX-512 machine, 3D 47.8 against
-# 41.0 ms, 2D 14.8 against 8.6 (the generic build: 41.0 and 15.4).
-if(ADAPTSPH_HAS_MARCH_NATIVE)
+# ones: bench_neighbours BM_BuildCellOrder on an AVX-512 machine, native 47.8 ms (3D) and 14.8 ms
+# (2D), native without AVX 40.8 and 8.6, generic 41.0 and 15.4.
+if(ADAPTSPH_NATIVE AND ADAPTSPH_HAS_MARCH_NATIVE)
   check_cxx_compiler_flag(-mno-avx ADAPTSPH_HAS_NO_AVX)
   if(ADAPTSPH_HAS_NO_AVX)
     set_source_files_properties(src/model/neighbours.cpp TARGET_DIRECTORY framework_model PROPERTIES COMPILE_OPTIONS -mno-avx)

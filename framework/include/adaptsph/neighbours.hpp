@@ -37,9 +37,9 @@
 // test the distance themselves (they do anyway, W vanishes beyond the support).
 //
 // Patch (update, when the particle set changed). Where refinement or coarsening replaced a few
-// particles (and the particles were reordered after it, or not), the list is patched rather than rebuilt (unless
-// Settings::patch is false): the other particles keep their rows (in their
-// new indices, without the removed), and only the new ones (ids the last list did not have) are
+// particles (and the particles were reordered after it, or not), the list is patched rather than
+// rebuilt (unless Settings::patch is false): the other particles keep their rows (in their new
+// indices, without the removed), and only the new ones (ids the last list did not have) are
 // searched for, in cells of the largest listed distance around each. A new particle m and another
 // particle k are listed when
 //     |x_m - x_k| < support * max(h_m, h_k,ref) + s + d,
