@@ -493,6 +493,21 @@ double choose_cell_size(const double* h, std::size_t n, int d, double support, d
 
 namespace {
 
+/// Sets each row's start of the neighbours j > i (Row::upper, rows sorted by index); returns the
+/// list's entries. For the rows a build or a patch has just written.
+std::size_t mark_upper_halves(NeighbourList::Rows& rows) {
+  std::size_t pairs = 0;
+  const std::int64_t ni = static_cast<std::int64_t>(rows.row.size());
+#pragma omp parallel for reduction(+ : pairs) if (rows.row.size() >= kMinParallelLoop)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    NeighbourList::Row& r = rows.row[i];
+    const std::uint32_t* row = rows.pages[r.page].data() + r.offset;
+    r.upper = static_cast<std::uint32_t>(std::upper_bound(row, row + r.size, std::uint32_t(i)) - row);
+    pairs += r.size;
+  }
+  return pairs;
+}
+
 /// The rebuild criterion's drift of a particle since its reference (x_ref, h_ref): NaN stays NaN.
 inline double drift_since(const double* x, const double* x_ref, int d, double h, double h_ref, double support) {
   double grow = h - h_ref;  // a shrinking h never invalidates the list
@@ -573,16 +588,7 @@ void NeighbourList::build(const Particles& particles) {
     const Reach g{settings_.support, skin_length_, cell_size_};
     with_dimension(d, [&]<int D>() { build_list<D>(x.data(), h.data(), n, g, Output{&rows_, nullptr}); });
   }
-  std::size_t pairs = 0;
-  const std::int64_t ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for reduction(+ : pairs) if (n >= kMinParallelLoop)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    Row& r = rows_.row[i];
-    const std::uint32_t* row = rows_.pages[r.page].data() + r.offset;
-    r.upper = static_cast<std::uint32_t>(std::upper_bound(row, row + r.size, std::uint32_t(i)) - row);
-    pairs += r.size;
-  }
-  pairs_ = pairs;
+  pairs_ = mark_upper_halves(rows_);
 
   built_position_.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * d));
   built_h_.assign(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(n));
@@ -745,8 +751,7 @@ bool NeighbourList::patch(const Particles& particles) {
   }
   old_of = {};
   // A reordering with no new particle would map every row and sort it anew: a build costs less
-  // (the 3D benchmark scene's reordering at its start: 37 against 85 ms) and does not hold two
-  // lists at once (10^6 particles: 973 against 1257 MiB at the peak).
+  // (the 3D benchmark scene's reordering at its start: 37 against 85 ms).
   if (news.empty() && !std::is_sorted(source.begin(), source.end())) return false;
   // Past a quarter of new particles a patch saves little (a bound chosen, not measured; the scans'
   // budget in query_new is the measured guard).
@@ -850,19 +855,14 @@ bool NeighbourList::patch(const Particles& particles) {
   if (next.pages.empty()) next.pages.emplace_back();
   std::swap(rows_, next);
 
-  std::size_t pairs = 0;
+  pairs_ = mark_upper_halves(rows_);
   std::vector<double> position(n * d), h_built(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Row& r = rows_.row[i];
-    const std::uint32_t* row = rows_.pages[r.page].data() + r.offset;
-    r.upper = static_cast<std::uint32_t>(std::upper_bound(row, row + r.size, std::uint32_t(i)) - row);
-    pairs += r.size;
     const std::uint32_t o = source[i];
     const double* ref = o == kNone ? x + i * d : built_position_.data() + std::size_t(o) * d;
     std::copy(ref, ref + d, position.data() + i * d);
     h_built[i] = o == kNone ? h[i] : built_h_[o];
   }
-  pairs_ = pairs;
   built_position_ = std::move(position);
   built_h_ = std::move(h_built);
   built_ids_ = particles.id;
