@@ -32,6 +32,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_compile_options(-Wall -Wextra)
+# No errno from the math functions (nothing reads it): std::sqrt is then one instruction, without
+# the branch to the library for a negative argument, and a loop of them is vectorised (the pair
+# loops' kernel gradients). The results are the same.
+add_compile_options(-fno-math-errno)
 if(ADAPTSPH_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native ADAPTSPH_HAS_MARCH_NATIVE)

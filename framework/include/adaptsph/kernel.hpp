@@ -56,8 +56,9 @@ class ADAPTSPH_API Kernel {
       return inside(r2, inverse);
     }
     /// The same for a pair known to lie inside the support (r2 < (support h)^2), h = 1 / inverse.
-    double inside(double r2, double inverse) const {
-      const double q = std::sqrt(r2) * inverse;
+    double inside(double r2, double inverse) const { return at(std::sqrt(r2) * inverse, inverse); }
+    /// The same from q = r / h (q < support), for loops that take the square roots of many pairs first.
+    double at(double q, double inverse) const {
       const double inverse2 = inverse * inverse;
       const double s = q * inverse_step;
       const auto k = static_cast<std::int64_t>(s);  // s >= 0; a signed conversion is one instruction

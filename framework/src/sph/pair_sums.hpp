@@ -93,7 +93,7 @@ template <int D, class Pair>
                                                  Pair&& pair) {
   constexpr std::size_t kBlock = 64;
   std::uint32_t index[kBlock];
-  double r2s[kBlock], hs[kBlock], F[kBlock], dxs[kBlock * D];
+  double r2s[kBlock], hs[kBlock], qs[kBlock], F[kBlock], dxs[kBlock * D];
   const double inverse_hi = 1.0 / hi, support = gradient.support;
   for (std::size_t start = 0; start < candidates.size(); start += kBlock) {
     const std::size_t stop = std::min(candidates.size(), start + kBlock);
@@ -112,8 +112,11 @@ template <int D, class Pair>
       hs[inside] = hij;
       inside += r2 < reach * reach;  // the next candidate overwrites a far one
     }
-    // 1 / h_ij is 1 / h_i, bit for bit, where h_j = h_i: no division there.
-    for (std::size_t m = 0; m < inside; ++m) F[m] = gradient.inside(r2s[m], hs[m] == hi ? inverse_hi : 1.0 / hs[m]);
+    // 1 / h_ij is 1 / h_i, bit for bit, where h_j = h_i: no division there. The square roots in a
+    // loop of their own, which the compiler vectorises; the table look-ups cannot be.
+    for (std::size_t m = 0; m < inside; ++m) hs[m] = hs[m] == hi ? inverse_hi : 1.0 / hs[m];
+    for (std::size_t m = 0; m < inside; ++m) qs[m] = std::sqrt(r2s[m]) * hs[m];
+    for (std::size_t m = 0; m < inside; ++m) F[m] = gradient.at(qs[m], hs[m]);
     for (std::size_t m = 0; m < inside; ++m)
       if (F[m] != 0.0) pair(index[m], F[m], dxs + m * D, r2s[m]);
   }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace adaptsph {
 
@@ -156,6 +157,56 @@ class NeighbourSearch : public Module {
 
 // ---- continuity (eq. 4) and velocity gradient ----
 
+// A few doubles as one value (GCC's vector extension), as wide as the target's registers: four
+// with AVX, two (SSE2) in a generic x86-64 build, where a four-wide value goes through memory. Each
+// lane is computed as the scalar code would, so the sums do not depend on the width. Aligned to a
+// double only: records are not padded to the vector width.
+#ifdef __AVX__
+constexpr int kLanes = 4;
+#else
+constexpr int kLanes = 2;
+#endif
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double)), aligned(alignof(double))));
+[[gnu::always_inline]] inline Lanes load_lanes(const double* p) {
+  Lanes v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store_lanes(double* p, Lanes v) { __builtin_memcpy(p, &v, sizeof v); }
+template <std::size_t... I>
+[[gnu::always_inline]] inline Lanes pick_lanes(const double* from, const int* index, std::index_sequence<I...>) {
+  return Lanes{from[index[I]]...};
+}
+
+// The corrected continuity's pair terms, the velocity gradient's dv_a dx_b by rows, then the upper
+// triangle of M's -dx_a dx_b (sum V_j (x_j - x_i) (x) grad W), then a zero: 16 numbers in 3D, 8 in
+// 2D, each the product of two of dv, dx, -dx and 0, computed a Lanes at a time. The scalar loop's stores to the neighbour's record were not combined by the compiler.
+template <int D>
+[[gnu::always_inline]] inline void corrected_pair_terms(const double* dx, const double* dv, Lanes* terms) {
+  constexpr int kZero = 3 * D;
+  // 3D: L = dv (x) dx by rows (9), then M's -dx_a dx_b for a <= b (6), then 0.
+  constexpr int left3[16] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 6, 6, 6, 7, 7, 8, kZero};
+  constexpr int right3[16] = {3, 4, 5, 3, 4, 5, 3, 4, 5, 3, 4, 5, 4, 5, 5, kZero};
+  // 2D: L (4), M's upper triangle (3), 0.
+  constexpr int left2[8] = {0, 0, 1, 1, 4, 4, 5, kZero};
+  constexpr int right2[8] = {2, 3, 2, 3, 2, 3, 3, kZero};
+  constexpr int width = D == 2 ? 8 : 16;
+  const int* left = D == 2 ? left2 : left3;
+  const int* right = D == 2 ? right2 : right3;
+  double from[3 * D + 1];
+  for (int a = 0; a < D; ++a) {
+    from[a] = dv[a];
+    from[D + a] = dx[a];
+    from[2 * D + a] = -dx[a];
+  }
+  from[kZero] = 0.0;
+  for (int k = 0; k < width / kLanes; ++k)
+    terms[k] = pick_lanes(from, left + k * kLanes, std::make_index_sequence<kLanes>{}) *
+               pick_lanes(from, right + k * kLanes, std::make_index_sequence<kLanes>{});
+}
+template <int D>
+constexpr int kPairTermLanes = (D == 2 ? 8 : 16) / kLanes;
+
 class Continuity : public Module {
  public:
   // `share` keeps each particle's correction C_i = M_i^-T in the kernel_correction field, for the
@@ -241,46 +292,58 @@ class Continuity : public Module {
     // dx, dv and kernel gradient (for j, dx and dv change sign together). Record: drho (uncorrected),
     // L (D x D), M (corrected, upper triangle). The corrected density rate is -rho tr(L M^-1); eq. 4's
     // drho is summed only where M cannot be inverted.
-    constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D, kWidth = kM + (kCorrect ? D * (D + 1) / 2 : 0);
+    // Corrected, the record is padded to whole Lanes (3D: 9 + 6 = 15 of 16, 2D: 4 + 3 = 7 of 8).
+    constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D;
+    constexpr int kWidth = kCorrect ? kLanes * kPairTermLanes<D> : kM;
     const auto gradient = kernel.pair_gradient<D>();
     const double* vol = volume_.data();
     sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
-      double own[kWidth] = {};
       // Particle i's numbers in locals: the stores below go through double*, which could alias them.
       double xi[D], vi[D];
       for (int a = 0; a < D; ++a) {
         xi[a] = x[i * D + a];
         vi[a] = v[i * D + a];
       }
-      const double mi = m[i], vol_i = vol[i];
-      for_each_pair<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](std::uint32_t j, double F, const double* dx, double) {
-        double* other = target(j);
-        double dv[D];
-        for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
-        if constexpr (!kCorrect) {
+      const double vol_i = vol[i];
+      if constexpr (kCorrect) {
+        Lanes own[kPairTermLanes<D>] = {};
+        for_each_pair<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](std::uint32_t j, double F, const double* dx, double) {
+          double dv[D];
+          for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
+          Lanes terms[kPairTermLanes<D>];
+          corrected_pair_terms<D>(dx, dv, terms);
+          const double wj = vol[j] * F, wi = vol_i * F;
+          double* other = target(j);
+          for (int k = 0; k < kPairTermLanes<D>; ++k) {
+            own[k] += wj * terms[k];
+            store_lanes(other + k * kLanes, load_lanes(other + k * kLanes) + wi * terms[k]);
+          }
+        });
+        double* mine = target(i);
+        for (int k = 0; k < kPairTermLanes<D>; ++k) store_lanes(mine + k * kLanes, load_lanes(mine + k * kLanes) + own[k]);
+      } else {
+        const double mi = m[i];
+        double own[kWidth] = {};
+        for_each_pair<D>(nl.upper(i), x, h, xi, h[i], gradient, [&](std::uint32_t j, double F, const double* dx, double) {
+          double* other = target(j);
+          double dv[D];
+          for (int a = 0; a < D; ++a) dv[a] = v[j * D + a] - vi[a];
           double s = 0.0;
           for (int a = 0; a < D; ++a) s += dv[a] * dx[a];
           s *= F;
           own[0] -= m[j] * s;  // m_j (v_i - v_j) . grad_i W, eq. 4
           other[0] -= mi * s;
-        }
-        const double wj = vol[j] * F, wi = vol_i * F;
-        for (int a = 0; a < D; ++a)
-          for (int b = 0; b < D; ++b) {
-            const double p = dv[a] * dx[b];
-            own[kL + a * D + b] += wj * p;
-            other[kL + a * D + b] += wi * p;
-          }
-        if constexpr (kCorrect)
-          for (int a = 0, k = kM; a < D; ++a)
-            for (int b = a; b < D; ++b, ++k) {
-              const double q = dx[a] * dx[b];  // sum V_j (x_j - x_i) (x) grad W
-              own[k] -= wj * q;
-              other[k] -= wi * q;
+          const double wj = vol[j] * F, wi = vol_i * F;
+          for (int a = 0; a < D; ++a)
+            for (int b = 0; b < D; ++b) {
+              const double p = dv[a] * dx[b];
+              own[kL + a * D + b] += wj * p;
+              other[kL + a * D + b] += wi * p;
             }
-      });
-      double* mine = target(i);
-      for (int k = 0; k < kWidth; ++k) mine[k] += own[k];
+        });
+        double* mine = target(i);
+        for (int k = 0; k < kWidth; ++k) mine[k] += own[k];
+      }
     }, [](double* into, const double* from) {
       for (int k = 0; k < kWidth; ++k) into[k] += from[k];
     });
