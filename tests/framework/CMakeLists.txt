@@ -13,7 +13,8 @@ target_compile_definitions(framework_tests PRIVATE ADAPTSPH_TEST_PLUGIN_DIR="${t
 foreach(p ${test_plugins})
   add_dependencies(framework_tests test_plugin_${p})
 endforeach()
-add_dependencies(framework_tests adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output)
+add_dependencies(framework_tests adaptsph_geometry adaptsph_conditions adaptsph_integrators adaptsph_output
+  adaptsph_solid adaptsph_kernels)
 
 # The command line as a user runs it: list, describe, check, run, docs, pattern options.
 # The progress display is tested as a unit, with a clock the test sets (test_progress.cpp).

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -173,4 +174,75 @@ TEST(Run, LastStepLandsOnEndTime) {
 TEST(Run, SetupRunsOncePerModule) {
   Captured c = run_deck(with_dt("1 ms"));
   EXPECT_EQ(c.setups, 1);
+}
+
+namespace {
+
+// The state the first time the output stage runs: after the start's force evaluation, before any step.
+Particles* g_first = nullptr;
+class FirstStateProbe : public Module {
+ public:
+  explicit FirstStateProbe(const ModuleArgs&) {}
+  void declare(ModuleDeclaration& d) override {
+    d.runs_at(Stage::output);
+    d.reads<Tensor>("velocity_gradient");
+  }
+  void run(Stage, Simulation& sim) override {
+    if (g_first->size() == 0) *g_first = sim.particles;
+  }
+};
+
+// A block whose velocity is the linear field v = A x, every entry of A different, so that a
+// transposed or misplaced component shows.
+Particles first_state(int dimension) {
+  Particles first(dimension);
+  g_first = &first;
+  Registry registry;
+  Registrar test_modules;
+  test_modules.add<FirstStateProbe>(Schema("output", "first_state_probe", "captures the state after the start"));
+  registry.add("(test)", nullptr, std::move(test_modules));
+  ModuleLoader loader(registry);
+  const std::string velocity =
+      dimension == 2 ? "'(300 * x - 170 * y) * r, (230 * x + 110 * y) * r'"
+                     : "'(300 * x - 170 * y + 50 * z) * r, (230 * x + 110 * y - 90 * z) * r, (-60 * x + 140 * y + 20 * z) * r'";
+  const std::string text = std::string("r = 1 1/s\n[Problem]\n  dimension = ") + std::to_string(dimension) +
+                           "\n  end_time = 1 s\n  max_steps = 1\n[]\n[Kernel]\n  type = wendland_c2\n[]\n"
+                           "[Geometry]\n  [block]\n    type = box\n    origin = '" +
+                           (dimension == 2 ? "0 0" : "0 0 0") + "'\n    size = '" +
+                           (dimension == 2 ? "9 mm, 7 mm" : "7 mm, 6 mm, 5 mm") +
+                           "'\n    spacing = 1 mm\n    density = 2700 kg/m^3\n  []\n[]\n"
+                           "[Materials]\n  [aluminium]\n    density = 2700 kg/m^3\n    youngs_modulus = 70 GPa\n"
+                           "    poisson_ratio = 0.33\n    [EOS]\n      type = mie_gruneisen\n    []\n  []\n[]\n"
+                           "[Conditions]\n  [motion]\n    type = initial_velocity\n    velocity = " +
+                           velocity + "\n  []\n[]\n[Integrator]\n  type = leapfrog\n[]\n"
+                           "[Outputs]\n  [probe]\n    type = first_state_probe\n  []\n[]\n";
+  auto plan = Plan::build(parse_deck_text(text, "linear.deck"), registry, loader);
+  plan->settings.output_directory = fs::temp_directory_path() / ("adaptsph-linear-" + std::to_string(::getpid()));
+  std::ostringstream log;
+  run(*plan, log);
+  fs::remove_all(plan->settings.output_directory);
+  g_first = nullptr;
+  return first;
+}
+
+}  // namespace
+
+// With the gradient correction (the default), the velocity gradient L M^-1 of a linear velocity
+// field is the field's gradient at every particle whose M is well conditioned, the surfaces and
+// corners of the block included (Bonet and Lok 1999): the pair sums' L and M are checked entry
+// by entry. The tolerance allows M^-1's round-off (condition number below about 20).
+TEST(Run, CorrectedVelocityGradientOfALinearFieldIsExact) {
+  for (int d : {2, 3}) {
+    const Particles p = first_state(d);
+    ASSERT_GT(p.size(), 30u) << d << "D";
+    const double A2[4] = {300, -170, 230, 110};
+    const double A3[9] = {300, -170, 50, 230, 110, -90, -60, 140, 20};
+    const double* A = d == 2 ? A2 : A3;
+    const FieldArray& L = p.field("velocity_gradient");
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int k = 0; k < d * d; ++k) worst = std::max(worst, std::abs(L.at(i)[k] - A[k]));
+    std::printf("%dD, %zu particles: largest error of an entry of L %.3g 1/s (entries up to 300 1/s)\n", d, p.size(), worst);
+    EXPECT_LT(worst, 1e-9 * 300) << d << "D: largest error of an entry of L, s^-1";
+  }
 }

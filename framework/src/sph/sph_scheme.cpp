@@ -160,7 +160,7 @@ class NeighbourSearch : public Module {
 // A few doubles as one value (GCC's vector extension), as wide as the target's registers: four
 // with AVX, two (SSE2) in a generic x86-64 build, where a four-wide value goes through memory. Each
 // lane is computed as the scalar code would, so the sums do not depend on the width. Aligned to a
-// double only: records are not padded to the vector width.
+// double only: the records it is loaded from start at any double.
 #ifdef __AVX__
 constexpr int kLanes = 4;
 #else
@@ -180,7 +180,12 @@ template <std::size_t... I>
 
 // The corrected continuity's pair terms, the velocity gradient's dv_a dx_b by rows, then the upper
 // triangle of M's -dx_a dx_b (sum V_j (x_j - x_i) (x) grad W), then a zero: 16 numbers in 3D, 8 in
-// 2D, each the product of two of dv, dx, -dx and 0, computed a Lanes at a time. The scalar loop's stores to the neighbour's record were not combined by the compiler.
+// 2D, each the product of two of dv, dx, -dx and 0, computed a Lanes at a time (the compiler did
+// not combine the scalar loop's stores into the neighbour's record).
+template <int D>
+constexpr int kPairTermWidth = D == 2 ? 8 : 16;
+template <int D>
+constexpr int kPairTermLanes = kPairTermWidth<D> / kLanes;
 template <int D>
 [[gnu::always_inline]] inline void corrected_pair_terms(const double* dx, const double* dv, Lanes* terms) {
   constexpr int kZero = 3 * D;
@@ -190,7 +195,6 @@ template <int D>
   // 2D: L (4), M's upper triangle (3), 0.
   constexpr int left2[8] = {0, 0, 1, 1, 4, 4, 5, kZero};
   constexpr int right2[8] = {2, 3, 2, 3, 2, 3, 3, kZero};
-  constexpr int width = D == 2 ? 8 : 16;
   const int* left = D == 2 ? left2 : left3;
   const int* right = D == 2 ? right2 : right3;
   double from[3 * D + 1];
@@ -200,12 +204,10 @@ template <int D>
     from[2 * D + a] = -dx[a];
   }
   from[kZero] = 0.0;
-  for (int k = 0; k < width / kLanes; ++k)
+  for (int k = 0; k < kPairTermLanes<D>; ++k)
     terms[k] = pick_lanes(from, left + k * kLanes, std::make_index_sequence<kLanes>{}) *
                pick_lanes(from, right + k * kLanes, std::make_index_sequence<kLanes>{});
 }
-template <int D>
-constexpr int kPairTermLanes = (D == 2 ? 8 : 16) / kLanes;
 
 class Continuity : public Module {
  public:
@@ -294,7 +296,7 @@ class Continuity : public Module {
     // drho is summed only where M cannot be inverted.
     // Corrected, the record is padded to whole Lanes (3D: 9 + 6 = 15 of 16, 2D: 4 + 3 = 7 of 8).
     constexpr int kL = kCorrect ? 0 : 1, kM = kL + D * D;
-    constexpr int kWidth = kCorrect ? kLanes * kPairTermLanes<D> : kM;
+    constexpr int kWidth = kCorrect ? kPairTermWidth<D> : kM;
     const auto gradient = kernel.pair_gradient<D>();
     const double* vol = volume_.data();
     sums_->run(nl, n, kWidth, [&](std::size_t i, auto target) {
