@@ -2,12 +2,14 @@
 // that has gone unstable.
 #include <adaptsph/checkpoint.hpp>
 #include <adaptsph/fingerprint.hpp>
+#include <adaptsph/parallel.hpp>
 #include <adaptsph/setup.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ostream>
 #include <utility>
@@ -53,6 +55,22 @@ void check_state(const Simulation& sim, double limit, const std::string& why) {
   const FieldArray& x = p.field("position");
   const FieldArray& v = p.field("velocity");
   const double limit2 = limit * limit;
+  // First whether any particle fails, in one pass over the arrays (a serial walk particle by
+  // particle took 1.6 % of the 2D benchmark scene's run); then which one, in index order.
+  const std::size_t count = p.size() * static_cast<std::size_t>(x.components);
+  const double* xs = x.data.data();
+  const double* vs = v.data.data();
+  const auto n = static_cast<std::int64_t>(count);
+  bool finite = true;
+#pragma omp parallel for reduction(&& : finite) if (count >= kMinParallelLoop)
+  for (std::int64_t k = 0; k < n; ++k) finite = finite && std::isfinite(xs[k]) && std::isfinite(vs[k]);
+  bool fast = false;
+  if (finite && limit > 0.0) {
+    const auto np = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for reduction(|| : fast) if (p.size() >= kMinParallelLoop)
+    for (std::int64_t i = 0; i < np; ++i) fast = fast || speed2(v, static_cast<std::size_t>(i)) > limit2;
+  }
+  if (finite && !fast) return;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (const FieldArray* f : {&x, &v})
       for (int c = 0; c < f->components; ++c)

@@ -501,6 +501,8 @@ class Momentum : public Module {
     // largest of all stands for each.
     const bool same = mu_revision_ == p.revision();
     const double mu_all = mu_max_.empty() ? 0.0 : *std::max_element(mu_max_.begin(), mu_max_.end());
+    const double cfl = cfl_, alpha = alpha_, beta = beta_, hourglass = hourglass_;
+    const double* mu_max = mu_max_.data();
     double dt = std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(min : dt) if (n >= kMinParallelLoop)
     for (std::size_t i = 0; i < n; ++i) {
@@ -509,12 +511,14 @@ class Momentum : public Module {
         v2 += v[i * D + k] * v[i * D + k];
         a2 += a[i * D + k] * a[i * D + k];
       }
-      const double mu = beta_ > 0 ? (same ? mu_max_[i] : mu_all) : 0.0;
-      const double speed = c[i] + std::sqrt(v2) + kVisc * (alpha_ * c[i] + beta_ * mu);
-      const double diffusion = kHourglass * hourglass_ * c[i];
-      if (speed > 0) dt = std::min(dt, cfl_ * h[i] / speed);
-      if (diffusion > 0) dt = std::min(dt, cfl_ * h[i] / diffusion);
-      if (a2 > 0) dt = std::min(dt, cfl_ * std::sqrt(h[i] / std::sqrt(a2)));
+      const double mu = beta > 0 ? (same ? mu_max[i] : mu_all) : 0.0;
+      const double speed = c[i] + std::sqrt(v2) + kVisc * (alpha * c[i] + beta * mu);
+      const double diffusion = kHourglass * hourglass * c[i];
+      // Without a jump, so that the loop is vectorised: a zero speed, diffusion or acceleration
+      // gives h / 0 = infinity, which the minimum passes over.
+      dt = std::min(dt, cfl * h[i] / speed);
+      dt = std::min(dt, cfl * h[i] / diffusion);
+      dt = std::min(dt, cfl * std::sqrt(h[i] / std::sqrt(a2)));
     }
     return dt;
   }
