@@ -113,7 +113,8 @@ template <int D, class Pair>
       inside += r2 < reach * reach;  // the next candidate overwrites a far one
     }
     // 1 / h_ij is 1 / h_i, bit for bit, where h_j = h_i: no division there. The square roots in a
-    // loop of their own, which the compiler vectorises; the table look-ups cannot be.
+    // loop of their own, which the compiler vectorises (and, for AVX-512, the look-ups' loop too, by
+    // gathers); in one loop with the look-ups it vectorised neither (continuity 3D 1.2 times as long).
     for (std::size_t m = 0; m < inside; ++m) hs[m] = hs[m] == hi ? inverse_hi : 1.0 / hs[m];
     for (std::size_t m = 0; m < inside; ++m) qs[m] = std::sqrt(r2s[m]) * hs[m];
     for (std::size_t m = 0; m < inside; ++m) F[m] = gradient.at(qs[m], hs[m]);
