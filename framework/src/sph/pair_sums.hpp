@@ -114,7 +114,7 @@ template <int D, class Pair>
     }
     // 1 / h_ij is 1 / h_i, bit for bit, where h_j = h_i: no division there. The square roots in a
     // loop of their own, which the compiler vectorises (and, for AVX-512, the look-ups' loop too, by
-    // gathers); in one loop with the look-ups it vectorised neither (continuity 3D 1.2 times as long).
+    // gathers). Together in one loop, with errno kept, neither was (continuity 3D: 28.5 ms, 25.0 split).
     for (std::size_t m = 0; m < inside; ++m) hs[m] = hs[m] == hi ? inverse_hi : 1.0 / hs[m];
     for (std::size_t m = 0; m < inside; ++m) qs[m] = std::sqrt(r2s[m]) * hs[m];
     for (std::size_t m = 0; m < inside; ++m) F[m] = gradient.at(qs[m], hs[m]);
