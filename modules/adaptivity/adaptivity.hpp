@@ -3,6 +3,7 @@
 #include <adaptsph/registry.hpp>
 #include <adaptsph/simulation.hpp>
 
+#include <array>
 #include <vector>
 
 namespace adaptsph::adaptivity {
@@ -19,15 +20,23 @@ class RegionCriterion : public Criterion {
   explicit RegionCriterion(const ModuleArgs& a) : region_(a.params.function("region")) {}
   void declare(ModuleDeclaration& d) override {
     d.runs_at(stage);
-    d.reads<Vector>("position");  // through Particles::point()
+    x_ = d.reads<Vector>("position");
   }
+  // Through the field handle: Particles::point looks the field up by name, per particle (4 % of
+  // the 2D adaptive band's step).
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
-    for (std::size_t i = 0; i < sim.particles.size(); ++i)
-      if (region_(sim.particles.point(i), sim.time) != 0.0) wants[i] = 1;
+    const double* x = x_.in(sim.particles);
+    const int D = sim.particles.dimension();
+    std::array<double, 3> point{0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+      for (int a = 0; a < D; ++a) point[a] = x[i * D + a];
+      if (region_(point, sim.time) != 0.0) wants[i] = 1;
+    }
   }
 
  private:
   Expression region_;
+  FieldReader<Vector> x_;
 };
 
 void register_patterns(Registrar& r);
