@@ -3,7 +3,6 @@
 #include <adaptsph/registry.hpp>
 #include <adaptsph/simulation.hpp>
 
-#include <array>
 #include <vector>
 
 namespace adaptsph::adaptivity {
@@ -22,16 +21,13 @@ class RegionCriterion : public Criterion {
     d.runs_at(stage);
     x_ = d.reads<Vector>("position");
   }
-  // Through the field handle: Particles::point looks the field up by name, per particle (4 % of
+  // Through the field handle: Particles::point looks the field up by name, per particle (3.7 % of
   // the 2D adaptive band's step).
   void evaluate(const Simulation& sim, std::vector<char>& wants) const override {
     const double* x = x_.in(sim.particles);
     const int D = sim.particles.dimension();
-    std::array<double, 3> point{0.0, 0.0, 0.0};
-    for (std::size_t i = 0; i < sim.particles.size(); ++i) {
-      for (int a = 0; a < D; ++a) point[a] = x[i * D + a];
-      if (region_(point, sim.time) != 0.0) wants[i] = 1;
-    }
+    for (std::size_t i = 0; i < sim.particles.size(); ++i)
+      if (region_(point_at(x, D, i), sim.time) != 0.0) wants[i] = 1;
   }
 
  private:

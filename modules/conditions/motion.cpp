@@ -61,11 +61,7 @@ class ImposedMotion : public Module {
     if (uniform && !velocity_.components.empty()) vel = velocity_({0.0, 0.0, 0.0}, t);
     const double* x = x_.in(p);
     for (std::size_t i : selection_.indices(p)) {
-      if (!uniform) {
-        std::array<double, 3> point{0.0, 0.0, 0.0};
-        for (int d = 0; d < dim; ++d) point[d] = x[i * dim + d];
-        vel = velocity_(point, t);
-      }
+      if (!uniform) vel = velocity_(point_at(x, dim, i), t);
       for (int d = 0; d < dim; ++d) {
         v[i * dim + d] = vel[d];
         a[i * dim + d] = 0.0;

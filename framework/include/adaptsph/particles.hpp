@@ -33,6 +33,14 @@ struct ADAPTSPH_API FieldArray {
   const double* at(std::size_t particle) const { return data.data() + particle * components; }
 };
 
+/// Particle i's coordinates in a position array of `dimension` components per particle, as three
+/// (z = 0 in 2D): Particles::point without the look-up of the field.
+inline std::array<double, 3> point_at(const double* position, int dimension, std::size_t i) {
+  std::array<double, 3> q{0.0, 0.0, 0.0};
+  for (int d = 0; d < dimension; ++d) q[d] = position[i * dimension + d];
+  return q;
+}
+
 class ADAPTSPH_API Particles {
  public:
   explicit Particles(int dimension = 3);
@@ -47,6 +55,7 @@ class ADAPTSPH_API Particles {
   const FieldArray& field(const std::string& name) const;
   std::vector<std::string> field_names() const;
   /// Particle i's position as three coordinates (z = 0 in 2D), as expressions of x, y, z take it.
+  /// It looks the field up by name: a loop over the particles takes point_at() of the array.
   std::array<double, 3> point(std::size_t i) const;
 
   /// Appends n particles with fresh ids (origin = own id, level 0) and zeroed fields;

@@ -69,10 +69,7 @@ std::vector<std::string> Particles::field_names() const {
 }
 
 std::array<double, 3> Particles::point(std::size_t i) const {
-  std::array<double, 3> q{0.0, 0.0, 0.0};
-  const double* x = field("position").at(i);
-  for (int d = 0; d < dimension_; ++d) q[d] = x[d];
-  return q;
+  return point_at(field("position").data.data(), dimension_, i);
 }
 
 std::uint64_t Particles::new_revision() {
